@@ -141,24 +141,36 @@ def test_rexs_notes_summarised():
     assert quiet == ""
 
 
-def test_compliance_notice(monkeypatch):
+def test_compliance_notice(monkeypatch, tmp_path):
     """Before the finite element compliance solve (tens of seconds) the user is told what
-    is computed and that it is cached; nothing is printed when the cache answers. The solve
-    itself is replaced by a stub: the test is about the notice."""
+    is computed and whether it is cached; nothing is printed when the cache answers, and
+    the cached entry reads back equal. The solve itself is replaced by a small stand-in
+    Influence: the test is about the notice and the cache."""
+    import numpy as np
+
     from geardyn.contact import compliance
     from geardyn.notices import set_handler
 
     geo = geardyn.load(ROOT / "examples/draca2006/benchmark.toml").gears["g1"].geometry
     sec = compliance.section_of(geo, 0.0125, 207e9, 0.3)
+    stand_in = compliance.Influence(sec, np.array([0.02, 0.03]), (0, 1),
+                                    np.arange(16.0).reshape(2, 2, 2, 2), np.ones((2, 2)),
+                                    np.array([1e-3, 2e-3]), 7)
     seen = []
-    monkeypatch.setattr(compliance, "_solve", lambda _s, _refine: "solved")
+    monkeypatch.setattr(compliance, "_solve", lambda _s, _refine: stand_in)
     set_handler(seen.append)
     try:
-        assert compliance.influence(sec, cache=False) == "solved"
+        assert compliance.influence(sec, cache=False).n_dof == 7
+        assert len(seen) == 1 and "computing gear compliance" in seen[0]
+        assert "30 teeth" in seen[0] and "not cached" in seen[0]
+        first = compliance.influence(sec, cache=tmp_path)
+        assert len(seen) == 2 and str(tmp_path) in seen[1]
+        again = compliance.influence(sec, cache=tmp_path)  # from the cache: no notice
     finally:
         set_handler(None)
-    assert len(seen) == 1 and "computing gear compliance" in seen[0]
-    assert "30 teeth" in seen[0]
+    assert len(seen) == 2
+    assert again.offsets == first.offsets == (0, 1) and again.n_dof == 7
+    assert np.array_equal(again.C, stand_in.C) and np.array_equal(again.h, stand_in.h)
 
 
 def test_help_lists_new_commands():

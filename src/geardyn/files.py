@@ -20,6 +20,51 @@ _STAGING = ".staging-"
 _OLD = ".old-"
 
 
+def cache_folder(cache: bool | str | Path) -> Path | None:
+    """The folder of geardyn's disk cache: ``cache`` itself if a path, $GEARDYN_CACHE or
+    ~/.cache/geardyn if True, None (nothing cached) if False."""
+    if not cache:
+        return None
+    if isinstance(cache, bool):
+        return Path(os.environ.get("GEARDYN_CACHE", Path.home() / ".cache" / "geardyn"))
+    return Path(cache)
+
+
+def cached_arrays(filename: str, compute, cache: bool | str | Path, what: str) -> dict:
+    """The arrays (name -> ndarray) of ``compute()``, kept on disk as ``filename`` (an
+    .npz in ``cache_folder(cache)``) and read from there when a readable copy exists.
+
+    ``filename`` must name the inputs completely (a hash of them): the entry is never
+    checked against them. An unreadable entry is computed again and rewritten
+    (atomically, so a reader never sees half of one). ``what``: what is computed, for
+    the one-line notice that a computation starts."""
+    import zipfile
+
+    import numpy as np
+
+    from .notices import notice
+
+    folder = cache_folder(cache)
+    if folder is not None:
+        path = folder / filename
+        if path.exists():
+            try:
+                with np.load(path) as d:
+                    return {k: np.array(d[k]) for k in d.files}
+            except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
+                pass
+    notice(f"computing {what}; " + (f"cached in {folder} for next time"
+                                    if folder is not None else "not cached"))
+    arrays = compute()
+    if folder is not None:
+        def write(tmp):
+            with open(tmp, "wb") as fh:  # a file object: np.savez would append .npz to a name
+                np.savez(fh, **arrays)
+
+        atomic_write(path, write)
+    return arrays
+
+
 def atomic_write(path: str | Path, write) -> Path:
     """Call ``write(tmp_path)`` then rename tmp_path to ``path`` (same folder)."""
     path = Path(path)

@@ -22,8 +22,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
-import zipfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -187,30 +185,10 @@ def tangential_face_influence(bl: Blank, slices: int, refine: int = 1,
 def _cached(name: str, key: str, compute, cache: bool | str | Path, what: str) -> np.ndarray:
     """``compute()`` (an array), kept on disk as ``name-key.npz`` in the cache folder
     ($GEARDYN_CACHE or ~/.cache/geardyn, or the folder ``cache``; False: not cached)."""
-    folder = None
-    if cache:
-        folder = Path(cache) if not isinstance(cache, bool) else Path(
-            os.environ.get("GEARDYN_CACHE", Path.home() / ".cache" / "geardyn"))
-        path = folder / f"{name}-{key}.npz"
-        if path.exists():
-            try:
-                with np.load(path) as d:
-                    return np.array(d["c"])
-            except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
-                pass
-    from ..notices import notice
+    from ..files import cached_arrays
 
-    notice(f"computing {what} (3D finite elements)")
-    c = compute()
-    if folder is not None:
-        from ..files import atomic_write
-
-        def write(tmp):
-            with open(tmp, "wb") as fh:
-                np.savez(fh, c=c)
-
-        atomic_write(path, write)
-    return c
+    return cached_arrays(f"{name}-{key}.npz", lambda: {"c": compute()}, cache,
+                         f"{what} (3D finite elements)")["c"]
 
 
 def axial_compliance(bl: Blank, refine: int = 1,

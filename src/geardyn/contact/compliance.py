@@ -21,8 +21,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
-import zipfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -249,30 +247,14 @@ def _solve(sec: GearSection, refine: int) -> Influence:
 def influence(sec: GearSection, refine: int = 1, cache: bool | str | Path = True) -> Influence:
     """Influence coefficients of ``sec``; cached on disk by hash unless ``cache`` is False
     (a path chooses the cache folder)."""
-    folder = None
-    if cache:
-        folder = Path(cache) if not isinstance(cache, bool) else Path(
-            os.environ.get("GEARDYN_CACHE", Path.home() / ".cache" / "geardyn"))
-        path = folder / f"compliance-{sec.key(refine)}.npz"
-        if path.exists():
-            try:
-                with np.load(path) as d:
-                    return Influence(sec, d["radii"], tuple(int(o) for o in d["offsets"]),
-                                     d["C"], d["theta_root"], d["h"], int(d["n_dof"]))
-            except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
-                pass  # an unreadable cache entry is solved again and rewritten
-    from ..notices import notice
+    from ..files import cached_arrays
 
-    notice(f"computing gear compliance ({sec.teeth} teeth, finite elements; "
-           + (f"cached in {folder} for next time)" if folder is not None else "not cached)"))
-    inf = _solve(sec, refine)
-    if folder is not None:
-        from ..files import atomic_write
+    def compute() -> dict:
+        inf = _solve(sec, refine)
+        return {"radii": inf.radii, "offsets": np.array(inf.offsets), "C": inf.C,
+                "theta_root": inf.theta_root, "h": inf.h, "n_dof": np.array(inf.n_dof)}
 
-        def write(tmp):
-            with open(tmp, "wb") as fh:  # a file object: np.savez would append .npz to a name
-                np.savez(fh, radii=inf.radii, offsets=np.array(inf.offsets), C=inf.C,
-                         theta_root=inf.theta_root, h=inf.h, n_dof=inf.n_dof)
-
-        atomic_write(path, write)
-    return inf
+    d = cached_arrays(f"compliance-{sec.key(refine)}.npz", compute, cache,
+                      f"gear compliance ({sec.teeth} teeth, finite elements)")
+    return Influence(sec, d["radii"], tuple(int(o) for o in d["offsets"]), d["C"],
+                     d["theta_root"], d["h"], int(d["n_dof"]))
