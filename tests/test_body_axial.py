@@ -52,12 +52,17 @@ def _plate_edge_deflection(a, b, t, E, nu, P=1.0):
 @pytest.mark.slow
 def test_blank_model_against_the_annular_plate():
     """A thin blank (t/(b - a) = 1/15) under a uniform ring load: the 3D FE mean axial edge
-    displacement against Kirchhoff's plate. 3 %: the FE (quadratic hexahedra, polygonal
-    circle) came out 0.9 % stiffer; transverse shear, which Kirchhoff leaves out, adds
-    about (t/L)^2 ~ 0.5 % the other way."""
+    displacement against Kirchhoff's plate. The fully integrated quadratic hexahedra
+    converge from the stiff side (polygonal circle, four elements radially at refine 1):
+    measured 0.966 of Kirchhoff at refine 1, 0.993 at refine 2 (153 s, not run here);
+    transverse shear, which Kirchhoff leaves out, puts the exact 3D value about
+    (t/L)^2 ~ 0.5 % above it. So refine 1 must lie below the plate value and within 5 %
+    of it. (Before the stiffness was fully integrated, 2 x 2 x 2 points, refine 1 read
+    0.991: spurious zero-energy modes made the coarse mesh softer; see 0006.)"""
     a, b, t, E, nu = 0.010, 0.040, 0.002, 207e9, 0.3
     fe = _solve(Blank(8, a, b, t, E, nu), 1, ring=True)[0]
-    assert fe == pytest.approx(_plate_edge_deflection(a, b, t, E, nu), rel=0.03)
+    ratio = fe / _plate_edge_deflection(a, b, t, E, nu)
+    assert 0.95 < ratio < 1.0
 
 
 def test_spur_pair_unchanged():

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-CACHE_VERSION = 1
+CACHE_VERSION = 2  # 2: stiffness fully integrated
 OFFSETS = 3  # teeth 0, 1, 2 pitches away
 
 
@@ -97,7 +97,9 @@ def _held_solver(bl: Blank, mesh):
     from skfem import Basis, ElementHex2, ElementVector, asm, condense
     from skfem.models.elasticity import lame_parameters, linear_elasticity
 
-    basis = Basis(mesh, ElementVector(ElementHex2()), intorder=3)
+    # full integration of the 27-node hexahedra (3 x 3 x 3 Gauss points): the 2 x 2 x 2
+    # rule leaves spurious zero-energy modes that a load varying along the face excites
+    basis = Basis(mesh, ElementVector(ElementHex2()), intorder=5)
     K = asm(linear_elasticity(*lame_parameters(bl.E, bl.nu)), basis)
     bore = mesh.facets_satisfying(lambda x: np.hypot(x[0], x[1]) < bl.bore_radius * (1 + 1e-9))
     fixed = basis.get_dofs(bore).all()

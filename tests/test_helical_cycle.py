@@ -1,0 +1,72 @@
+"""The thesis helical pair's STE over one mesh cycle against a 3D contact FE run
+(CalculiX, recorded in tests/data/ccx_helical_cycle.json with the command that made it;
+docs/decisions/0006-face-coupling.md, "The helical STE over a mesh cycle").
+
+The 3D run prescribes the pinion's rotation (727 urad) at 12 of the 24 positions of a
+mesh cycle and reads the torque it transmits (99.6-102.6 N m). Both sides are compared
+at one torque, T0 = 100 N m: the 3D STE at a position as r_b1 theta T0 / T (its secant
+stiffness there), the LTCA run at T0 (its secant stiffness moves by at most 0.12 % over
+those 3 %). Harmonics: of the 12 positions (orders 1-3 of the mesh frequency resolved).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import geardyn
+from geardyn.contact.ltca import ltca
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = json.loads((ROOT / "tests" / "data" / "ccx_helical_cycle.json").read_text())
+DECK = ROOT / "examples" / "draca2006" / "helical-pair.toml"
+T0 = 100.0
+E, NU, BORE = 207e9, 0.292, 0.0125  # the 3D run's material and bores (ccx_contact_pair)
+
+
+def _harmonics(x: np.ndarray) -> np.ndarray:
+    """Amplitudes of orders 1-3 of samples evenly spread over one period."""
+    return np.abs(np.fft.rfft(x))[1:4] * 2 / x.size
+
+
+@pytest.fixture(scope="module")
+def cycle():
+    gb = geardyn.load(DECK).gearbox
+    g1, g2 = gb.gears["g1"].geometry, gb.gears["g2"].geometry
+    pos = np.array([r["position"] for r in DATA["runs"]])
+    torque = np.array([r["torque_n_m"] for r in DATA["runs"]])
+    ste_3d = g1.base_radius * DATA["theta_rad"] * T0 / torque
+    models = {}
+    for name, kw in (("slices", {}), ("coupled", dict(face_coupling=True, body_axial=True))):
+        r = ltca(g1, g2, BORE, BORE, T0, E, NU, positions=DATA["positions_per_cycle"],
+                 slices=15, **kw)
+        models[name] = np.asarray(r.ste)[pos]
+    return ste_3d, models
+
+
+def test_3d_first_harmonic_is_about_half_the_slice_models(cycle):
+    """The issue's reading of another 3D run (face-wise load spreading cuts the slice
+    model's first STE harmonic to about half) holds for ours: measured 280 nm against
+    the slices' 534 nm (0.52). The band 0.4-0.65 says "about half"; the slice model's
+    STE is the thesis' and stays as it is."""
+    ste_3d, m = cycle
+    ratio = _harmonics(ste_3d)[0] / _harmonics(m["slices"])[0]
+    assert 0.4 < ratio < 0.65
+
+
+def test_face_coupling_with_body_axial_follows_the_3d_cycle(cycle):
+    """Face coupling + the body's axial compliance against the 3D cycle: the mean STE to
+    3 % (the 3D mesh 1 is 1.7 % stiffer than mesh 2 at one position, and C3D20R
+    converges from the stiff side: measured 2.0 %), the first two harmonics to 25 %
+    (measured +12 % and -1 %): over the 12 positions the 3D/LTCA ratio scatters by
+    +-0.3 % of the mean STE (60 nm), a fifth of the first harmonic's 280 nm. The slices
+    alone miss both (mean 18 % stiff, first harmonic 1.9x), so the test tells the
+    models apart."""
+    ste_3d, m = cycle
+    h3, hc, hs = _harmonics(ste_3d), _harmonics(m["coupled"]), _harmonics(m["slices"])
+    assert m["coupled"].mean() == pytest.approx(ste_3d.mean(), rel=0.03)
+    assert hc[:2] == pytest.approx(h3[:2], rel=0.25)
+    assert abs(m["slices"].mean() / ste_3d.mean() - 1) > 0.1 and hs[0] > 1.5 * h3[0]
