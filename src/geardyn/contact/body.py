@@ -90,6 +90,12 @@ def _blank_mesh(bl: Blank, refine: int, nz: int | None = None, nr: int | None = 
     return MeshHex(p, new_id[m0.t]), zz
 
 
+def _on_surface(mesh, sel) -> np.ndarray:
+    """The boundary facets of ``mesh`` whose midpoints satisfy ``sel`` (an interior facet
+    near the root circle, as a radially graded mesh has, is never loaded)."""
+    return np.intersect1d(mesh.facets_satisfying(sel), mesh.boundary_facets())
+
+
 def _held_solver(bl: Blank, mesh):
     """(basis, solve): the quadratic vector basis of ``mesh`` and a solver of K u = f
     with every DOF on the bore held."""
@@ -131,7 +137,7 @@ def _solve(bl: Blank, refine: int, ring: bool = False) -> np.ndarray:
             a = np.angle(np.exp(1j * (np.arctan2(x[1], x[0]) - c)))
             # facet midpoints lie inside the circle by the chord's sagitta (< 2 %)
             return (rr > bl.root_radius * 0.98) & (ring | (np.abs(a) < pitch / 4 + 1e-12))
-        return mesh.facets_satisfying(sel)
+        return _on_surface(mesh, sel)
 
     forms = []
     for d in range(1 if ring else OFFSETS):
@@ -176,7 +182,7 @@ def tangential_face_influence(bl: Blank, slices: int, refine: int = 1,
             a = np.arctan2(x[1], x[0])
             return ((rr > bl.root_radius * 0.98) & (ring | (np.abs(a) < pitch / 4 + 1e-12))
                     & (x[2] > z0) & (x[2] < z1))
-        fb = FacetBasis(mesh, ElementVector(ElementHex2()), facets=mesh.facets_satisfying(sel),
+        fb = FacetBasis(mesh, ElementVector(ElementHex2()), facets=_on_surface(mesh, sel),
                         intorder=3)
         arc = 2 * math.pi if ring else pitch / 2
         forms.append(asm(LinearForm(tangential), fb) / (arc * bl.root_radius * (z1 - z0)))
