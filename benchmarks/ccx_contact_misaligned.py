@@ -203,12 +203,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--mismatch-um", type=float, nargs="+", default=[0.0, 15.0, 30.0],
                     help="transverse mismatch over the face (um; positive loads +z)")
-    ap.add_argument("--layers", type=int, default=6, help="elements along the face")
-    ap.add_argument("--rows", type=int, default=6, help="tooth elements root to tip")
-    ap.add_argument("--across", type=int, default=4, help="tooth elements across a pitch")
-    ap.add_argument("--position", type=int, default=21, help="of 24 per mesh cycle")
-    ap.add_argument("--theta-urad", type=float, default=470.0,
-                    help="prescribed pinion rotation (urad, clockwise)")
+    pair.add_run_args(ap, position=21, theta_urad=470.0)
     ap.add_argument("--slices", type=int, nargs="+", default=[30, 60],
                     help="geardyn slice counts (multiples of --layers)")
     ap.add_argument("--keep", type=Path, help="keep the ccx files here")

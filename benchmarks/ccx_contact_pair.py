@@ -481,14 +481,20 @@ def geardyn_runs(torque: float, positions: int, slices: int, deck: Path = DECK) 
     return res
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def add_run_args(ap: argparse.ArgumentParser, position: int, theta_urad: float) -> None:
+    """The 3D run's mesh (mesh 1 by default), mesh position and prescribed rotation
+    options, shared with ``ccx_contact_misaligned.py``."""
     ap.add_argument("--layers", type=int, default=6, help="elements along the face")
     ap.add_argument("--rows", type=int, default=6, help="tooth elements root to tip")
     ap.add_argument("--across", type=int, default=4, help="tooth elements across a pitch")
-    ap.add_argument("--position", type=int, default=19, help="of 24 per mesh cycle")
-    ap.add_argument("--theta-urad", type=float, default=700.0,
+    ap.add_argument("--position", type=int, default=position, help="of 24 per mesh cycle")
+    ap.add_argument("--theta-urad", type=float, default=theta_urad,
                     help="prescribed pinion rotation (urad, clockwise)")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    add_run_args(ap, position=19, theta_urad=700.0)
     ap.add_argument("--keep", type=Path)
     ap.add_argument("--slices", type=int, default=15)
     ap.add_argument("--spur", action="store_true",
