@@ -119,3 +119,23 @@ def test_tangential_face_influence_of_a_ring_is_lame_torsion():
         4 * math.pi * G * bl.face_width)
     np.testing.assert_allclose(u.sum(axis=1) / n, want, rtol=1e-2)
     np.testing.assert_allclose(u, u.T, rtol=1e-6, atol=1e-9 * abs(u).max())
+
+
+def test_face_spread_between_teeth_flattens_with_their_distance(tmp_path):
+    """``face_spread_matrices``: per tooth distance d the blank's along-face shape (a load
+    on tooth 0, read on tooth d's arc). Each symmetric (reciprocity, with the blank's mirror
+    symmetry) with rows summing to one (a uniform load keeps the plane value); S[0] is
+    ``face_spread_matrix``; and further from the load the response is spread more evenly
+    along the face (Saint-Venant: what reaches another tooth has passed through the
+    blank), so the peak-to-lowest ratio of the middle row falls with d. Measured on the
+    thesis pinion (15 slices): 0.18 / 0.078 / 0.067 at the diagonal for d = 0, 1, 2."""
+    from geardyn.contact.body import OFFSETS, Blank, face_spread_matrices, face_spread_matrix
+
+    bl = Blank(20, 0.01, 0.02, 0.01, 2.1e11, 0.3)
+    S = face_spread_matrices(bl, 5, cache=tmp_path)
+    assert S.shape == (OFFSETS, 5, 5)
+    np.testing.assert_allclose(S.sum(axis=2), 1.0, atol=1e-12)
+    np.testing.assert_allclose(S, np.swapaxes(S, 1, 2), atol=1e-15)
+    np.testing.assert_array_equal(S[0], face_spread_matrix(bl, 5, cache=tmp_path))
+    ratio = [s[2].max() / s[2].min() for s in S]
+    assert ratio[0] > ratio[1] > ratio[2] > 1.0

@@ -149,7 +149,8 @@ def _solve(bl: Blank, refine: int, ring: bool = False) -> np.ndarray:
 
 
 def tangential_face_influence(bl: Blank, slices: int, refine: int = 1,
-                              ring: bool = False) -> np.ndarray:
+                              ring: bool = False, read_on: tuple[int, ...] = (0,)
+                              ) -> np.ndarray:
     """u[i, j] (m/N): the mean tangential displacement (along e_theta, counter-clockwise)
     of tooth 0's root arc over face strip i per newton of tangential traction spread over
     the same arc on strip j, the face cut into ``slices`` equal strips (one element
@@ -157,7 +158,9 @@ def tangential_face_influence(bl: Blank, slices: int, refine: int = 1,
     blank's response along the face to a tooth's tangential load, for spreading the
     blank's share of the plane compliance along the face (0006: a diagnostic so far).
     ``ring``: the whole root circumference instead of tooth 0's arc (the closed-form check:
-    a uniform traction is the torsion of an annulus, Lame's solution).
+    a uniform traction is the torsion of an annulus, Lame's solution). ``read_on``: the
+    teeth whose arcs are read (d pitches counter-clockwise from tooth 0; the load stays on
+    tooth 0); more than one: an array (len(read_on), slices, slices), one u per tooth.
 
     >>> u = tangential_face_influence(Blank(20, 0.01, 0.02, 0.01, 2.1e11, 0.3), 3, 1)
     >>> bool(np.allclose(u, u.T, rtol=1e-6)) and bool(u[1, 1] > u[0, 2] > 0)
@@ -173,21 +176,26 @@ def tangential_face_influence(bl: Blank, slices: int, refine: int = 1,
         a = np.arctan2(w.x[1], w.x[0])
         return -np.sin(a) * v[0] + np.cos(a) * v[1]
 
-    forms = []
-    for j in range(int(slices)):
-        z0, z1 = zz[j], zz[j + 1]
+    def arc_forms(d: int) -> np.ndarray:  # (n_dof, slices): tooth d's arc, strip by strip
+        forms = []
+        for j in range(int(slices)):
+            z0, z1 = zz[j], zz[j + 1]
 
-        def sel(x, z0=z0, z1=z1):
-            rr = np.hypot(x[0], x[1])
-            a = np.arctan2(x[1], x[0])
-            return ((rr > bl.root_radius * 0.98) & (ring | (np.abs(a) < pitch / 4 + 1e-12))
-                    & (x[2] > z0) & (x[2] < z1))
-        fb = FacetBasis(mesh, ElementVector(ElementHex2()), facets=_on_surface(mesh, sel),
-                        intorder=3)
-        arc = 2 * math.pi if ring else pitch / 2
-        forms.append(asm(LinearForm(tangential), fb) / (arc * bl.root_radius * (z1 - z0)))
-    F = np.stack(forms, axis=1)
-    return F.T @ solve(F)
+            def sel(x, z0=z0, z1=z1):
+                rr = np.hypot(x[0], x[1])
+                a = np.angle(np.exp(1j * (np.arctan2(x[1], x[0]) - d * pitch)))
+                return ((rr > bl.root_radius * 0.98) & (ring | (np.abs(a) < pitch / 4 + 1e-12))
+                        & (x[2] > z0) & (x[2] < z1))
+            fb = FacetBasis(mesh, ElementVector(ElementHex2()),
+                            facets=_on_surface(mesh, sel), intorder=3)
+            arc = 2 * math.pi if ring else pitch / 2
+            forms.append(asm(LinearForm(tangential), fb) / (arc * bl.root_radius * (z1 - z0)))
+        return np.stack(forms, axis=1)
+
+    F = arc_forms(0)
+    U = solve(F)
+    u = np.stack([(F if d == 0 else arc_forms(d)).T @ U for d in read_on])
+    return u[0] if len(read_on) == 1 else u
 
 
 def _cached(name: str, key: str, compute, cache: bool | str | Path, what: str) -> np.ndarray:
@@ -210,21 +218,36 @@ def axial_compliance(bl: Blank, refine: int = 1,
 def face_spread_matrix(bl: Blank, slices: int, refine: int = 1,
                        cache: bool | str | Path = True) -> np.ndarray:
     """S (slices x slices): the blank's along-face shape of its response to a tooth's
-    tangential root traction (``tangential_face_influence``), scaled symmetrically,
-    S = D u D with D diagonal, so that every row sums to one (a load uniform along the
-    face keeps the plane model's value exactly) and S stays symmetric (reciprocity; the
-    symmetric Sinkhorn-Knopp iteration, which converges for a positive matrix); the
-    LTCA's ``body_spread = "3d"`` spreads the blank's share of the plane compliance with
-    it. Cached on disk like ``axial_compliance``."""
-    def compute() -> np.ndarray:
-        u = tangential_face_influence(bl, slices, refine)
-        u = 0.5 * (u + u.T)
-        d = 1.0 / np.sqrt(u.sum(axis=1))
-        for _ in range(10000):
-            d = np.sqrt(d / (u @ d))
-            if np.abs(d * (u @ d) - 1.0).max() < 1e-14:
-                break
-        return d[:, None] * u * d[None, :]
+    tangential root traction read on the same tooth (``face_spread_matrices``' S[0])."""
+    return face_spread_matrices(bl, slices, refine, cache)[0]
 
-    return _cached("blankface", f"{bl.key(refine)}-{int(slices)}-sk", compute, cache,
-                   f"gear body face spread ({bl.teeth} teeth, {int(slices)} slices)")
+
+def _sinkhorn_symmetric(u: np.ndarray) -> np.ndarray:
+    """D u D with D diagonal such that every row sums to one (u symmetric, positive)."""
+    d = 1.0 / np.sqrt(u.sum(axis=1))
+    for _ in range(10000):
+        d = np.sqrt(d / (u @ d))
+        if np.abs(d * (u @ d) - 1.0).max() < 1e-14:
+            break
+    return d[:, None] * u * d[None, :]
+
+
+def face_spread_matrices(bl: Blank, slices: int, refine: int = 1,
+                         cache: bool | str | Path = True) -> np.ndarray:
+    """S[d] (OFFSETS x slices x slices), d = 0 .. OFFSETS - 1: the blank's along-face shape
+    of its response to a tangential root traction on tooth 0 read on tooth d's arc
+    (``tangential_face_influence``), each scaled symmetrically, S = D u D with D diagonal,
+    so that every row sums to one (a load uniform along the face keeps the plane model's
+    value exactly) and S stays symmetric (reciprocity; the symmetric Sinkhorn-Knopp
+    iteration, which converges for a positive matrix). The LTCA's ``body_spread = "3d"``
+    spreads the blank's share of the plane compliance between contacts on teeth d apart
+    with S[d] (teeth further apart: the last). Thesis pinion, 15 slices: the middle row
+    peaks at 0.18 on its own strip for d = 0, 0.078 for d = 1, flat for d = 2 (0.067).
+    Cached on disk like ``axial_compliance``."""
+    def compute() -> np.ndarray:
+        u = tangential_face_influence(bl, slices, refine, read_on=tuple(range(OFFSETS)))
+        return np.stack([_sinkhorn_symmetric(0.5 * (x + x.T)) for x in u])
+
+    return _cached("blankfaces", f"{bl.key(refine)}-{int(slices)}-sk", compute, cache,
+                   f"gear body face spread between teeth ({bl.teeth} teeth, "
+                   f"{int(slices)} slices)")

@@ -168,7 +168,8 @@ def ltca(g1: GearGeometry, g2: GearGeometry, bore1: float, bore2: float, torque:
     (``geardyn.contact.face.blank_coupling_matrix``); "3d" spreads the blank's whole share
     (the plane compliance less that of the same section with a rigid blank,
     ``GearSection.body_factor``) with the blank's 3D response along the face
-    (``geardyn.contact.body.face_spread_matrix``); False: slice by slice (hub-to-hub only;
+    between teeth d apart (``geardyn.contact.body.face_spread_matrices``); False: slice by
+    slice (hub-to-hub only;
     a uniform load along the face is unchanged either way)."""
     secs = [section_of(g, bore, E, nu) for g, bore in ((g1, bore1), (g2, bore2))]
     infs = [influence(sec, refine, cache) for sec in secs]
@@ -205,13 +206,13 @@ def ltca(g1: GearGeometry, g2: GearGeometry, bore1: float, bore2: float, torque:
     if body_spread == "3d" and slices > 1:
         import dataclasses
 
-        from .body import Blank, face_spread_matrix
+        from .body import Blank, face_spread_matrices
 
         rigid = [influence(dataclasses.replace(sec, body_factor=1e3), refine, cache).C
                  for sec in secs]
         spread = (rigid, [inf.C - r for inf, r in zip(infs, rigid, strict=True)],
-                  [face_spread_matrix(Blank(g.teeth, held, sec.root_radius, b, E, nu), slices,
-                                      refine, cache)
+                  [face_spread_matrices(Blank(g.teeth, held, sec.root_radius, b, E, nu),
+                                        slices, refine, cache)
                    for g, held, sec in ((g1, bore1, secs[0]), (g2, bore2, secs[1]))])
     elif body_spread and slices > 1:
         from .face import blank_coupling_matrix
@@ -306,7 +307,8 @@ def _compliance_matrix(cands: list[tuple], infs: list[Influence], Cs: list[np.nd
     share of slice j's load felt at slice i (``geardyn.contact.face``): the coefficient of
     contacts a (slice i) and b (slice j) is G[g][i, j] times the plane coefficient of
     their tooth offsets, both counted from slice i's middle tooth (contacts further apart
-    than the offsets the plane model holds are not coupled)."""
+    than the offsets the plane model holds are not coupled). G[g] of shape (n_d, slices,
+    slices): a shape per tooth distance d = |offset a - offset b| (the last for d >= n_d)."""
     n = len(cands)
     sl = np.array([c[0] for c in cands])
     k = np.array([c[1] for c in cands])
@@ -330,7 +332,10 @@ def _compliance_matrix(cands: list[tuple], infs: list[Influence], Cs: list[np.nd
         row0 = (1 - TI) * C[ia_, I0, ib_, J0] + TI * C[ia_, I1, ib_, J0]
         row1 = (1 - TI) * C[ia_, I0, ib_, J1] + TI * C[ia_, I1, ib_, J1]
         c = (1 - TJ) * row0 + TJ * row1
-        if G is not None:
+        if G is not None and G[g].ndim == 3:  # a shape per tooth distance
+            dist = np.minimum(np.abs(oa[:, None] - ob), G[g].shape[0] - 1)
+            c = G[g][dist, sl[:, None], sl[None, :]] * c
+        elif G is not None:
             c = G[g][sl[:, None], sl[None, :]] * c
         A += np.where(ok, c, 0.0)
     A /= w
