@@ -18,11 +18,15 @@ demo: $(STAMP)
 	$(VENV)/bin/geardyn modes examples/draca2006/benchmark.toml --count 10
 	$(VENV)/bin/geardyn run examples/draca2006/benchmark.toml -o out/benchmark
 
+# the tests on up to four worker processes (pytest-xdist; one per core), each test
+# module on one worker so that its module-scoped set-up (a 3D run) is done once
+XDIST := -n auto --maxprocesses=4 --dist loadscope
+
 test: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q $(XDIST)
 
 test-fast: $(STAMP)
-	$(PY) -m pytest -q -m "not slow"
+	$(PY) -m pytest -q $(XDIST) -m "not slow"
 
 # lint: ruff and mypy, each failing on a finding (CI runs it before the tests)
 lint: lint-ruff typecheck

@@ -68,7 +68,7 @@ def run(bench, tmp_path_factory):
                                 fc) for fc in (False, True)}
     g["spread"] = bench.geardyn_side(d["torque"], POSITION, F_UM * 1e-6, SLICES,
                                      MESH["layers"], True, body_spread=True)
-    # the blank's 3D spread at 15 slices (its 3D FE costs ~30 s per gear at 15 strips)
+    # the blank's 3D spread at 15 slices (its 3D FE costs ~13 s per gear at 15 strips)
     g["3d"] = bench.geardyn_side(d["torque"], POSITION, F_UM * 1e-6, 15, MESH["layers"],
                                  True, body_spread="3d")
     return d, g

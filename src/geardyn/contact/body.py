@@ -100,13 +100,14 @@ def _held_solver(bl: Blank, mesh):
     """(basis, solve): the quadratic vector basis of ``mesh`` and a solver of K u = f
     with every DOF on the bore held."""
     import scipy.sparse.linalg as sla
-    from skfem import Basis, ElementHex2, ElementVector, asm, condense
-    from skfem.models.elasticity import lame_parameters, linear_elasticity
+    from skfem import Basis, ElementHex2, ElementVector, condense
+
+    from .elasticity import isotropic_stiffness
 
     # full integration of the 27-node hexahedra (3 x 3 x 3 Gauss points): the 2 x 2 x 2
     # rule leaves spurious zero-energy modes that a load varying along the face excites
     basis = Basis(mesh, ElementVector(ElementHex2()), intorder=5)
-    K = asm(linear_elasticity(*lame_parameters(bl.E, bl.nu)), basis)
+    K = isotropic_stiffness(basis, bl.E, bl.nu)
     bore = mesh.facets_satisfying(lambda x: np.hypot(x[0], x[1]) < bl.bore_radius * (1 + 1e-9))
     fixed = basis.get_dofs(bore).all()
     free = np.setdiff1d(np.arange(basis.N), fixed)

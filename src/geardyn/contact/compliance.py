@@ -180,21 +180,22 @@ class Influence:
 
 def _solve(sec: GearSection, refine: int) -> Influence:
     import scipy.sparse.linalg as sla
-    from skfem import Basis, ElementQuad2, ElementVector, MeshQuad, asm, condense
-    from skfem.models.elasticity import lame_parameters, linear_elasticity
+    from skfem import Basis, ElementQuad2, ElementVector, MeshQuad, condense
+
+    from .elasticity import isotropic_stiffness
 
     gm = build_mesh(sec, refine)
     mesh = MeshQuad(gm.points, gm.cells)
     elem = ElementVector(ElementQuad2())
     basis = Basis(mesh, elem, intorder=4)
-    form = linear_elasticity(*lame_parameters(sec.E, sec.nu))  # plane strain
-    if sec.body_factor == 1.0:
-        K = asm(form, basis)
+    if sec.body_factor == 1.0:  # plane strain
+        K = isotropic_stiffness(basis, sec.E, sec.nu)
     else:  # teeth at E, the body annulus at body_factor E (same DOF numbering)
         cells = np.arange(mesh.t.shape[1])
         body = Basis(mesh, elem, intorder=4, elements=cells[:gm.body_cells])
         teeth = Basis(mesh, elem, intorder=4, elements=cells[gm.body_cells:])
-        K = asm(form, teeth) + sec.body_factor * asm(form, body)
+        K = (isotropic_stiffness(teeth, sec.E, sec.nu)
+             + sec.body_factor * isotropic_stiffness(body, sec.E, sec.nu))
     fixed = basis.nodal_dofs[:, gm.bore].ravel()
     free = np.setdiff1d(np.arange(basis.N), fixed)
     Kf = condense(K, D=fixed, expand=False)
