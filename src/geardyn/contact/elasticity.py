@@ -3,10 +3,10 @@ assembled element by element with batched matrix products.
 
 skfem's own ``linear_elasticity`` form gives the same matrix (tested to round-off) but
 evaluates its kernel once per pair of local basis functions in Python: 6561 calls on a
-27-node hexahedron, about 37 s for a gear blank's 15-strip mesh. Here the element
+27-node hexahedron, about 20 s for a gear blank's 15-strip mesh. Here the element
 matrices come from one product of the scalar shape-function gradients per chunk of
-elements, ~50x faster; the blank FE (``contact.body``) and the plane compliance
-(``contact.compliance``) use it.
+elements, 1.6 s (``benchmarks/elasticity.py`` prints both); the blank FE
+(``contact.body``) and the plane compliance (``contact.compliance``) use it.
 
 Weak form of Hooke's law for an isotropic solid (Timoshenko & Goodier 1970, ch. 1;
 docs/references.md): a(u, v) = int lam div u div v + 2 mu eps(u):eps(v),
