@@ -306,8 +306,11 @@ def _compliance_matrix(cands: list[tuple], infs: list[Influence], Cs: list[np.nd
     G None: slices are not coupled (thin-slice model). Otherwise G[g][i, j] is gear g's
     share of slice j's load felt at slice i (``geardyn.contact.face``): the coefficient of
     contacts a (slice i) and b (slice j) is G[g][i, j] times the plane coefficient of
-    their tooth offsets, both counted from slice i's middle tooth (contacts further apart
-    than the offsets the plane model holds are not coupled). G[g] of shape (n_d, slices,
+    their tooth offsets, both counted from slice i's middle tooth; where one of them falls
+    outside the offsets the plane model holds (slice j's contact on a tooth two pitches
+    from slice i's middle tooth), the plane coefficient at the same tooth distance (the
+    plane gear is periodic; 0006, "Pairs of teeth the coupling dropped"); teeth further
+    apart than the plane offsets span are not coupled. G[g] of shape (n_d, slices,
     slices): a shape per tooth distance d = |offset a - offset b| (the last for d >= n_d)."""
     n = len(cands)
     sl = np.array([c[0] for c in cands])
@@ -325,8 +328,22 @@ def _compliance_matrix(cands: list[tuple], infs: list[Influence], Cs: list[np.nd
         ib = np.searchsorted(offs, ob)
         ok_a = (ia < len(offs)) & (offs[np.minimum(ia, len(offs) - 1)] == oa)
         ok_b = (ib < len(offs)) & (offs[np.minimum(ib, len(offs) - 1)] == ob)
-        ok = ok_a[:, None] & ok_b & (same if G is None else True)
+        ok = ok_a[:, None] & ok_b
         ia_, ib_ = np.minimum(ia, len(offs) - 1)[:, None], np.minimum(ib, len(offs) - 1)
+        if G is not None:
+            # the plane gear is periodic (C depends on the tooth distance only, to
+            # round-off), so a pair whose teeth fall outside the offsets counted from
+            # slice a's middle tooth is read at offsets with the same distance
+            dd = oa[:, None] - ob
+            sa = np.where(np.abs(dd) <= 1, dd, np.sign(dd))
+            sb = np.where(np.abs(dd) <= 1, 0, -np.sign(dd))
+            ja, jb = np.searchsorted(offs, sa), np.searchsorted(offs, sb)
+            fill = (~ok & (np.abs(dd) <= 2) & (offs[np.minimum(ja, len(offs) - 1)] == sa)
+                    & (offs[np.minimum(jb, len(offs) - 1)] == sb))
+            ia_ = np.where(fill, np.minimum(ja, len(offs) - 1), ia_)
+            ib_ = np.where(fill, np.minimum(jb, len(offs) - 1), ib_)
+            ok = ok | fill
+        ok = ok & (same if G is None else True)
         I0, I1, TI = i0[:, None], i1[:, None], ti[:, None]
         J0, J1, TJ = i0[None, :], i1[None, :], ti[None, :]
         row0 = (1 - TI) * C[ia_, I0, ib_, J0] + TI * C[ia_, I1, ib_, J0]
