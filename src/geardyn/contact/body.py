@@ -252,3 +252,68 @@ def face_spread_matrices(bl: Blank, slices: int, refine: int = 1,
     return _cached("blankfaces", f"{bl.key(refine)}-{int(slices)}-sk", compute, cache,
                    f"gear body face spread between teeth ({bl.teeth} teeth, "
                    f"{int(slices)} slices)")
+
+
+def root_face_influence(bl: Blank, slices: int, refine: int = 1) -> np.ndarray:
+    """u[k] (k = 0, 1, 2: tt, tm, mm; slices x slices): the blank's response on tooth 0's
+    root arc over face strip i to a load on the same arc over strip j, for the two parts of
+    a tooth's root resultant: t, a tangential force (uniform tangential traction, 1 N; read:
+    the mean tangential displacement, m, as ``tangential_face_influence``), and m, a couple
+    about the arc's middle (a traction along the tooth's axis, linear across the arc's
+    chord, no net force, 1 N m; read: the conjugate rotation, rad). tm: the tangential
+    reading under the couple (reciprocity: mt = tm transposed). The mesh and support are
+    ``tangential_face_influence``'s. The couple's response stays near its strip (the rim's
+    local tilt under the tooth), the force's spreads over the face (0006, "The blank share's
+    couple").
+
+    >>> u = root_face_influence(Blank(20, 0.01, 0.02, 0.01, 2.1e11, 0.3), 3, 1)
+    >>> bool(u[2, 1, 1] > 0) and bool(u[2, 0, 2] / u[2, 1, 1] < u[0, 0, 2] / u[0, 1, 1])
+    True
+    """
+    from skfem import ElementHex2, ElementVector, FacetBasis, LinearForm, asm
+
+    mesh, zz = _blank_mesh(bl, refine, nz=int(slices), nr=3 * refine)
+    basis, solve = _held_solver(bl, mesh)
+    pitch = 2 * math.pi / bl.teeth
+    half = bl.root_radius * math.sin(pitch / 4)  # half chord of the arc
+    inertia = 2.0 * half**3 / 3.0  # of the chord, per m of face: int y^2 dy
+
+    def tangential(v, w):
+        a = np.arctan2(w.x[1], w.x[0])
+        return -np.sin(a) * v[0] + np.cos(a) * v[1]
+
+    def couple(v, w):  # tooth 0's axis is +x: traction along x, linear in y
+        return v[0] * w.x[1]
+
+    ft, fm = [], []
+    for j in range(int(slices)):
+        z0, z1 = zz[j], zz[j + 1]
+
+        def sel(x, z0=z0, z1=z1):
+            rr = np.hypot(x[0], x[1])
+            a = np.angle(np.exp(1j * np.arctan2(x[1], x[0])))
+            return ((rr > bl.root_radius * 0.98) & (np.abs(a) < pitch / 4 + 1e-12)
+                    & (x[2] > z0) & (x[2] < z1))
+        fb = FacetBasis(mesh, ElementVector(ElementHex2()), facets=_on_surface(mesh, sel),
+                        intorder=4)
+        ft.append(asm(LinearForm(tangential), fb) / (pitch / 2 * bl.root_radius * (z1 - z0)))
+        fm.append(asm(LinearForm(couple), fb) / (inertia * (z1 - z0)))
+    Ft, Fm = np.stack(ft, axis=1), np.stack(fm, axis=1)
+    Ut, Um = solve(Ft), solve(Fm)
+    return np.stack([Ft.T @ Ut, Ft.T @ Um, Fm.T @ Um])
+
+
+def root_spread_matrices(bl: Blank, slices: int, refine: int = 1,
+                         cache: bool | str | Path = True) -> np.ndarray:
+    """S[k] (k = 0, 1, 2; slices x slices): the along-face shapes of ``root_face_influence``'s
+    force (tt), force-couple (tm, symmetrised, by magnitude) and couple (mm) responses, each
+    scaled symmetrically so that every row sums to one (as ``face_spread_matrices``). The
+    LTCA's ``body_spread = "3d"`` spreads the parts of a tooth's blank share on itself that
+    come from its root couple with S[1] and S[2]. Cached on disk like ``axial_compliance``."""
+    def compute() -> np.ndarray:
+        u = root_face_influence(bl, slices, refine)
+        return np.stack([_sinkhorn_symmetric(0.5 * np.abs(x + x.T)) for x in u])
+
+    return _cached("blankroot", f"{bl.key(refine)}-{int(slices)}-sk", compute, cache,
+                   f"gear body root force and couple spread ({bl.teeth} teeth, "
+                   f"{int(slices)} slices)")

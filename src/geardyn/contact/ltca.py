@@ -37,7 +37,7 @@ import numpy as np
 
 from ..gears.geometry import GearGeometry, pair_geometry
 from ..gears.profile import FlankModifications, flank_deviation
-from .compliance import Influence, influence, section_of
+from .compliance import Influence, half_angle, influence, section_of
 from .face import coupling_matrix
 from .hertz import contact_approach
 
@@ -206,20 +206,30 @@ def ltca(g1: GearGeometry, g2: GearGeometry, bore1: float, bore2: float, torque:
     if body_spread == "3d" and slices > 1:
         import dataclasses
 
-        from .body import Blank, face_spread_matrices
+        from .body import Blank, face_spread_matrices, root_spread_matrices
 
         rigid = [influence(dataclasses.replace(sec, body_factor=1e3), refine, cache).C
                  for sec in secs]
-        spread = (rigid, [inf.C - r for inf, r in zip(infs, rigid, strict=True)],
-                  [face_spread_matrices(Blank(g.teeth, held, sec.root_radius, b, E, nu),
-                                        slices, refine, cache)
-                   for g, held, sec in ((g1, bore1, secs[0]), (g2, bore2, secs[1]))])
+        # the blank share of a tooth on itself split into the rim's response to the
+        # tooth's root force and to its root couple, each with its own 3D face shape
+        # (0006, "The blank share's couple"); between teeth: the force's shape per distance
+        parts = []
+        for g, held, sec, inf, rig in ((g1, bore1, secs[0], infs[0], rigid[0]),
+                                       (g2, bore2, secs[1], infs[1], rigid[1])):
+            blank = Blank(g.teeth, held, sec.root_radius, b, E, nu)
+            S = face_spread_matrices(blank, slices, refine, cache)
+            Sr = root_spread_matrices(blank, slices, refine, cache)
+            rest, cross, couple = _blank_share_parts(sec, inf, inf.C - rig)
+            parts.append(((rest, S), (cross, np.stack([Sr[1]] * len(S))),
+                          (couple, np.stack([Sr[2]] * len(S)))))
+        spread = (rigid, [tuple(p[k] for p in parts) for k in range(3)])
     elif body_spread and slices > 1:
         from .face import blank_coupling_matrix
 
-        spread = (Ct, [inf.C - c for inf, c in zip(infs, Ct, strict=True)],
-                  [blank_coupling_matrix(slices, w, held, sec.root_radius)
-                   for held, sec in ((bore1, secs[0]), (bore2, secs[1]))])
+        spread = (Ct, [tuple((inf.C - c, blank_coupling_matrix(slices, w, held,
+                                                              sec.root_radius))
+                             for inf, c, held, sec in zip(infs, Ct, (bore1, bore2), secs,
+                                                          strict=True))])
 
     def gap(s: float, z: float) -> float:
         g = 0.0
@@ -275,8 +285,10 @@ def ltca(g1: GearGeometry, g2: GearGeometry, bore1: float, bore2: float, torque:
         local = functools.partial(_local_compliance, w=w, R1=R1, R2=R2, h=h, E=E, nu=nu)
         for which, Cs in (("hub", [infs[0].C, infs[1].C]), ("teeth", Ct)):
             if which == "hub" and spread is not None:  # teeth as the slices say, body spread
-                A = (_compliance_matrix(cands, infs, spread[0], w, G)
-                     + _compliance_matrix(cands, infs, spread[1], w, spread[2]))
+                A = _compliance_matrix(cands, infs, spread[0], w, G)
+                for part in spread[1]:  # (C, shape) of the pinion and of the wheel
+                    A = A + _compliance_matrix(cands, infs, [q[0] for q in part], w,
+                                               [q[1] for q in part])
             else:
                 A = _compliance_matrix(cands, infs, Cs, w, G)
             if axial is not None and which == "hub":
@@ -296,6 +308,40 @@ def ltca(g1: GearGeometry, g2: GearGeometry, bore1: float, bore2: float, torque:
                       G is not None, axial is not None,
                       (body_spread if body_spread == "3d" else True) if spread is not None
                       else False)
+
+
+def _blank_share_parts(sec, inf: Influence, Cb: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The plane blank share Cb (C's shape) as (rest, cross, couple): a tooth's share on
+    itself (same offset) fitted, by least squares over the flank rows, as the response of
+    the rim under a rigid tooth to the tooth's root resultant, Cb[i, j] = v_i' B w_j with
+    w_j = (F_t, M): the tangential force and the couple about the root circle's point on
+    the tooth axis of a unit line-of-action load on the flank at radii[j], and
+    v_i = (d_t, -(r_i - r_f) d_t): what the centre-line point at radii[i] reads along the
+    line of action of a rim translation and tilt there (d_t: the line of action's
+    tangential component). couple: the B_mm term, cross: B_tm and B_mt, on the same tooth
+    only; rest: everything else (the force's term, the fit's residual, teeth apart)."""
+    r = inf.radii
+    psi = half_angle(sec, r)
+    ar = np.arccos(np.clip(sec.base_radius / r, -1.0, 1.0))
+    th = math.pi / 2 - psi  # flank point's angle (tooth axis +y, compliance.loa_dir)
+    radial = np.stack([np.cos(th), np.sin(th)])
+    tang = np.stack([np.sin(th), -np.cos(th)])
+    d = -(np.cos(ar) * tang + np.sin(ar) * radial)  # the load's direction
+    pf = r * radial
+    W = np.stack([d[0], pf[0] * d[1] - (pf[1] - sec.root_radius) * d[0]], axis=1)
+    V = np.stack([d[0], -(r - sec.root_radius) * d[0]], axis=1)
+    o = inf.offsets.index(0)
+    rows = slice(1, None)  # row 0 lies on the root circle
+    A = np.einsum("ik,jl->ijkl", V[rows], W[rows]).reshape(-1, 4)
+    B = np.linalg.lstsq(A, Cb[o, rows, o, rows].reshape(-1), rcond=None)[0].reshape(2, 2)
+    same = np.zeros(Cb.shape)
+    for a in range(len(inf.offsets)):
+        same[a, :, a, :] = 1.0
+    couple = same * np.outer(V[:, 1] * B[1, 1], W[:, 1])[None, :, None, :]
+    cross = same * (np.outer(V[:, 0] * B[0, 1], W[:, 1])
+                    + np.outer(V[:, 1] * B[1, 0], W[:, 0]))[None, :, None, :]
+    return Cb - couple - cross, cross, couple
 
 
 def _compliance_matrix(cands: list[tuple], infs: list[Influence], Cs: list[np.ndarray],
