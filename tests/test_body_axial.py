@@ -128,7 +128,7 @@ def test_face_spread_between_teeth_flattens_with_their_distance(tmp_path):
     ``face_spread_matrix``; and further from the load the response is spread more evenly
     along the face (Saint-Venant: what reaches another tooth has passed through the
     blank), so the peak-to-lowest ratio of the middle row falls with d. Measured on the
-    thesis pinion (15 slices): 0.18 / 0.078 / 0.067 at the diagonal for d = 0, 1, 2."""
+    thesis pinion (15 slices): 0.21 / 0.077 / 0.068 at the diagonal for d = 0, 1, 2."""
     from geardyn.contact.body import OFFSETS, Blank, face_spread_matrices, face_spread_matrix
 
     bl = Blank(20, 0.01, 0.02, 0.01, 2.1e11, 0.3)
@@ -139,3 +139,26 @@ def test_face_spread_between_teeth_flattens_with_their_distance(tmp_path):
     np.testing.assert_array_equal(S[0], face_spread_matrix(bl, 5, cache=tmp_path))
     ratio = [s[2].max() / s[2].min() for s in S]
     assert ratio[0] > ratio[1] > ratio[2] > 1.0
+
+
+def test_root_couple_spreads_along_the_face_far_less_than_the_root_force(tmp_path):
+    """``root_spread_matrices``: the blank's along-face shapes of a tooth's root force (S[0])
+    and root couple (S[2]). Each symmetric (reciprocity, with the blank's mirror symmetry)
+    with rows summing to one (a uniform load keeps the plane value). A couple on the root
+    arc of one strip is nearly self-equilibrated locally (Saint-Venant: its field decays
+    over about the arc's width, a few mm), while the force's part includes the blank's
+    torsion, which spreads over the whole face: so the couple's shape is the narrower, on
+    every strip. Thesis pinion, 15 slices (measured; docs 0006 "The blank share's couple"):
+    middle row, neighbour / own strip 0.30 for the couple against 0.54 for the force."""
+    from geardyn.contact.body import Blank, face_spread_matrix, root_spread_matrices
+
+    bl = Blank(20, 0.01, 0.02, 0.01, 2.1e11, 0.3)
+    n = 5
+    S = root_spread_matrices(bl, n, cache=tmp_path)
+    assert S.shape == (3, n, n)
+    np.testing.assert_allclose(S.sum(axis=2), 1.0, atol=1e-12)
+    np.testing.assert_allclose(S, np.swapaxes(S, 1, 2), atol=1e-15)
+    # the force's shape is face_spread_matrix's (same load, same reading)
+    np.testing.assert_array_equal(S[0], face_spread_matrix(bl, n, cache=tmp_path))
+    assert (np.diag(S[2]) > np.diag(S[0])).all()
+    assert S[2][n // 2, 0] < 0.5 * S[0][n // 2, 0]

@@ -220,3 +220,35 @@ def test_body_spread_3d_keeps_a_uniform_load_and_moves_the_load_to_the_loaded_en
     rot = _run(pair, misalignment=15e-6, body_spread=True)
     full = _run(pair, misalignment=15e-6, body_spread="3d")
     assert centre(rot) < centre(full) < 3.0e-3
+
+
+def test_blank_share_split_into_root_force_and_couple():
+    """``ltca._blank_share_parts``: a tooth's plane blank share on itself (the section's
+    compliance less the rigid-blank section's) read as the rim's response under a rigid
+    tooth to the tooth's root resultant (tangential force and couple about the root
+    circle's point on the tooth axis), a 2 x 2 flexibility fitted by least squares over
+    the flank rows. The rigid-tooth picture holds if the fit is close: rms residual under
+    2 % of the block's peak on both thesis gears (measured 0.95 % pinion, 0.44 % wheel).
+    The parts add back to the share exactly, nothing is split off between teeth, and the
+    couple's part grows with the load's height above the root circle (its arm): on the
+    pinion (measured) 17 % of the share 1.8 mm above the root circle, 57 % at 4.5 mm,
+    which is why its own, narrow, face shape matters (0006, "The blank share's couple")."""
+    import dataclasses
+
+    from geardyn.contact.compliance import influence, section_of
+    from geardyn.contact.ltca import _blank_share_parts
+
+    for g in _pair(15.0):
+        sec = section_of(g, 0.0125, 207e9, 0.292)
+        full = influence(sec)
+        Cb = full.C - influence(dataclasses.replace(sec, body_factor=1e3)).C
+        rest, cross, couple, err = _blank_share_parts(sec, full, Cb)
+        assert err < 0.02
+        np.testing.assert_allclose(rest + cross + couple, Cb, rtol=0,
+                                   atol=1e-12 * abs(Cb).max())
+        o = full.offsets.index(0)
+        assert not couple[o, :, o + 1, :].any() and not cross[o + 1, :, o, :].any()
+        share = np.diag(couple[o, :, o, :])[1:] / np.diag(Cb[o, :, o, :])[1:]
+        assert (np.diff(share) > 0).all()
+        if g.teeth == 30:
+            assert share[-1] > 0.4 and share[0] < 0.1

@@ -47,6 +47,18 @@ def cycle():
     return ste_3d, models
 
 
+@pytest.fixture(scope="module")
+def cycle_3d(cycle):
+    """The 3D cycle and the LTCA with face coupling, body axial and ``body_spread = "3d"``
+    (the blank's 3D face shapes: about 100 s of 3D FE for the two gears, cached on disk)."""
+    gb = geardyn.load(DECK).gearbox
+    g1, g2 = gb.gears["g1"].geometry, gb.gears["g2"].geometry
+    pos = np.array([r["position"] for r in DATA["runs"]])
+    r = ltca(g1, g2, BORE, BORE, T0, E, NU, positions=DATA["positions_per_cycle"], slices=15,
+             face_coupling=True, body_axial=True, body_spread="3d")
+    return cycle[0], np.asarray(r.ste)[pos]
+
+
 def test_3d_first_harmonic_is_about_half_the_slice_models(cycle):
     """The issue's reading of another 3D run (face-wise load spreading cuts the slice
     model's first STE harmonic to about half) holds for ours: measured 280 nm against
@@ -70,3 +82,28 @@ def test_face_coupling_with_body_axial_follows_the_3d_cycle(cycle):
     assert m["coupled"].mean() == pytest.approx(ste_3d.mean(), rel=0.03)
     assert hc[:2] == pytest.approx(h3[:2], rel=0.25)
     assert abs(m["slices"].mean() / ste_3d.mean() - 1) > 0.1 and hs[0] > 1.5 * h3[0]
+
+
+@pytest.mark.slow
+def test_blank_spread_3d_keeps_the_mean_and_second_harmonic(cycle_3d):
+    """Face coupling + body axial + the blank's 3D spread along the face
+    (``body_spread = "3d"``, with a tooth's root couple spread by its own narrow 3D shape;
+    0006, "The blank share's couple"): mean STE to 3 % and the second harmonic to 25 %, the
+    tolerances argued above (measured: -1.8 %, 0.91x). Before the couple had its own shape
+    and before the tooth pairs two pitches apart were coupled, the same option gave
+    h2 1.39x and h1 0.28x of the 3D. The first harmonic is the xfail below."""
+    ste_3d, m = cycle_3d
+    h3, hd = _harmonics(ste_3d), _harmonics(m)
+    assert m.mean() == pytest.approx(ste_3d.mean(), rel=0.03)
+    assert hd[1] == pytest.approx(h3[1], rel=0.25)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="issue 12: with body_spread = \"3d\" the first STE "
+                   "harmonic is 1.30x the 3D cycle's (0006, 'The blank share's couple'); open")
+def test_blank_spread_3d_first_harmonic(cycle_3d):
+    """What the "3d" option should meet: the first harmonic to 25 % (as the coupled model
+    without it, above). Measured: 364 nm against 280 nm (1.30x; 1.20x with the couple
+    spread over the whole pitch instead of half, a sensitivity, not a choice)."""
+    ste_3d, m = cycle_3d
+    assert _harmonics(m)[0] == pytest.approx(_harmonics(ste_3d)[0], rel=0.25)

@@ -62,15 +62,23 @@ def _theta_grid(z: int, refine: int) -> np.ndarray:
     return np.concatenate([fine, coarse])  # the last boundary (half + rest) is -half again
 
 
-def _blank_mesh(bl: Blank, refine: int, nz: int | None = None, nr: int | None = None):
+def _blank_mesh(bl: Blank, refine: int, nz: int | None = None, nr: int | None = None,
+                graded: bool = False):
     """The blank's hexahedral mesh (skfem MeshHex): a tensor grid in (r, theta, z) closed
     in theta (``_theta_grid``), ``nr`` elements bore to root (default 4 refine) and ``nz``
-    along the face (default 4 refine)."""
+    along the face (default 4 refine). ``graded``: the radial element boundaries at
+    r_h + (r_r - r_h) (1 - (1 - s)^2), s evenly spaced, so that the elements shrink towards
+    the root circle, where a load on one face strip has its near field (the outermost of
+    five: 4 % of the wall)."""
     from skfem import MeshHex
 
     th = _theta_grid(bl.teeth, refine)
     nt = len(th)
     r = np.linspace(bl.bore_radius, bl.root_radius, (nr or 4 * refine) + 1)
+    if graded:
+        s = 1.0 - (1.0 - np.linspace(0.0, 1.0, len(r))) ** 2
+        r = bl.bore_radius + (bl.root_radius - bl.bore_radius) * s
+        r[-1] = bl.root_radius
     zz = np.linspace(0.0, bl.face_width, (nz or 4 * refine) + 1)
     # tensor grid in (r, theta, z), theta closed on itself: index nt is index 0
     tt = np.arange(nt + 1)
@@ -237,42 +245,44 @@ def face_spread_matrices(bl: Blank, slices: int, refine: int = 1,
                          cache: bool | str | Path = True) -> np.ndarray:
     """S[d] (OFFSETS x slices x slices), d = 0 .. OFFSETS - 1: the blank's along-face shape
     of its response to a tangential root traction on tooth 0 read on tooth d's arc
-    (``tangential_face_influence``), each scaled symmetrically, S = D u D with D diagonal,
-    so that every row sums to one (a load uniform along the face keeps the plane model's
-    value exactly) and S stays symmetric (reciprocity; the symmetric Sinkhorn-Knopp
-    iteration, which converges for a positive matrix). The LTCA's ``body_spread = "3d"``
-    spreads the blank's share of the plane compliance between contacts on teeth d apart
-    with S[d] (teeth further apart: the last). Thesis pinion, 15 slices: the middle row
-    peaks at 0.18 on its own strip for d = 0, 0.078 for d = 1, flat for d = 2 (0.067).
-    Cached on disk like ``axial_compliance``."""
-    def compute() -> np.ndarray:
-        u = tangential_face_influence(bl, slices, refine, read_on=tuple(range(OFFSETS)))
-        return np.stack([_sinkhorn_symmetric(0.5 * (x + x.T)) for x in u])
-
-    return _cached("blankfaces", f"{bl.key(refine)}-{int(slices)}-sk", compute, cache,
-                   f"gear body face spread between teeth ({bl.teeth} teeth, "
-                   f"{int(slices)} slices)")
+    (``root_face_influence``'s tt, on its radially graded mesh), each scaled symmetrically,
+    S = D u D with D diagonal, so that every row sums to one (a load uniform along the face
+    keeps the plane model's value exactly) and S stays symmetric (reciprocity; the
+    symmetric Sinkhorn-Knopp iteration, which converges for a positive matrix). The LTCA's
+    ``body_spread = "3d"`` spreads the blank's share of the plane compliance between
+    contacts on teeth d apart with S[d] (teeth further apart: the last), except the parts
+    of a tooth's share on itself that come from its root couple (``root_spread_matrices``).
+    Thesis pinion, 15 slices: the middle row peaks at 0.21 on its own strip for d = 0,
+    0.077 for d = 1, flat for d = 2 (0.068). Cached on disk like ``axial_compliance``."""
+    return _face_shapes(bl, slices, refine, cache)[:OFFSETS]
 
 
-def root_face_influence(bl: Blank, slices: int, refine: int = 1) -> np.ndarray:
-    """u[k] (k = 0, 1, 2: tt, tm, mm; slices x slices): the blank's response on tooth 0's
-    root arc over face strip i to a load on the same arc over strip j, for the two parts of
-    a tooth's root resultant: t, a tangential force (uniform tangential traction, 1 N; read:
-    the mean tangential displacement, m, as ``tangential_face_influence``), and m, a couple
-    about the arc's middle (a traction along the tooth's axis, linear across the arc's
-    chord, no net force, 1 N m; read: the conjugate rotation, rad). tm: the tangential
-    reading under the couple (reciprocity: mt = tm transposed). The mesh and support are
-    ``tangential_face_influence``'s. The couple's response stays near its strip (the rim's
-    local tilt under the tooth), the force's spreads over the face (0006, "The blank share's
-    couple").
+def root_face_influence(bl: Blank, slices: int, refine: int = 1,
+                        read_on: tuple[int, ...] = (0,)) -> tuple[np.ndarray, np.ndarray,
+                                                                 np.ndarray]:
+    """(tt, tm, mm): the blank's response along the face (bore held, as
+    ``axial_compliance``) to the two parts of a tooth's root resultant on tooth 0's root arc
+    over face strip j, read by their conjugate means over strip i: t, a tangential force
+    (a uniform tangential traction over the arc, half a pitch wide, 1 N; read: the mean
+    tangential displacement, m) and m, a couple about the arc's middle (a traction along
+    the tooth's axis, linear across the arc's chord, no net force, 1 N m; read: the
+    conjugate rotation, rad). tt (len(read_on), slices, slices): read on the arcs of the
+    teeth d = read_on pitches away (the load stays on tooth 0); tm: the tangential reading
+    on tooth 0 under the couple (reciprocity: the couple's reading under the force is its
+    transpose); mm: the couple's on tooth 0. Mesh: ``_blank_mesh`` with one element per
+    strip along the face and 5 refine elements bore to root graded towards the root circle
+    (the near field of a one-strip load: shapes within 2 % of a mesh twice as fine round
+    the circumference or with 8 radial elements, 0006 "The blank share's couple"). The
+    couple's response stays near its strip (the rim's local tilt under the tooth), the
+    force's spreads over the face (the blank's torsion).
 
-    >>> u = root_face_influence(Blank(20, 0.01, 0.02, 0.01, 2.1e11, 0.3), 3, 1)
-    >>> bool(u[2, 1, 1] > 0) and bool(u[2, 0, 2] / u[2, 1, 1] < u[0, 0, 2] / u[0, 1, 1])
+    >>> tt, tm, mm = root_face_influence(Blank(20, 0.01, 0.02, 0.01, 2.1e11, 0.3), 3, 1)
+    >>> bool(mm[1, 1] > 0) and bool(mm[0, 2] / mm[1, 1] < tt[0, 0, 2] / tt[0, 1, 1])
     True
     """
     from skfem import ElementHex2, ElementVector, FacetBasis, LinearForm, asm
 
-    mesh, zz = _blank_mesh(bl, refine, nz=int(slices), nr=3 * refine)
+    mesh, zz = _blank_mesh(bl, refine, nz=int(slices), nr=5 * refine, graded=True)
     basis, solve = _held_solver(bl, mesh)
     pitch = 2 * math.pi / bl.teeth
     half = bl.root_radius * math.sin(pitch / 4)  # half chord of the arc
@@ -285,35 +295,50 @@ def root_face_influence(bl: Blank, slices: int, refine: int = 1) -> np.ndarray:
     def couple(v, w):  # tooth 0's axis is +x: traction along x, linear in y
         return v[0] * w.x[1]
 
-    ft, fm = [], []
-    for j in range(int(slices)):
-        z0, z1 = zz[j], zz[j + 1]
+    def arc_forms(d: int, kinds: str) -> list[np.ndarray]:  # (n_dof, slices) per kind
+        out: dict[str, list[np.ndarray]] = {k: [] for k in kinds}
+        for j in range(int(slices)):
+            z0, z1 = zz[j], zz[j + 1]
 
-        def sel(x, z0=z0, z1=z1):
-            rr = np.hypot(x[0], x[1])
-            a = np.angle(np.exp(1j * np.arctan2(x[1], x[0])))
-            return ((rr > bl.root_radius * 0.98) & (np.abs(a) < pitch / 4 + 1e-12)
-                    & (x[2] > z0) & (x[2] < z1))
-        fb = FacetBasis(mesh, ElementVector(ElementHex2()), facets=_on_surface(mesh, sel),
-                        intorder=4)
-        ft.append(asm(LinearForm(tangential), fb) / (pitch / 2 * bl.root_radius * (z1 - z0)))
-        fm.append(asm(LinearForm(couple), fb) / (inertia * (z1 - z0)))
-    Ft, Fm = np.stack(ft, axis=1), np.stack(fm, axis=1)
+            def sel(x, z0=z0, z1=z1):
+                rr = np.hypot(x[0], x[1])
+                a = np.angle(np.exp(1j * (np.arctan2(x[1], x[0]) - d * pitch)))
+                return ((rr > bl.root_radius * 0.98) & (np.abs(a) < pitch / 4 + 1e-12)
+                        & (x[2] > z0) & (x[2] < z1))
+            fb = FacetBasis(mesh, ElementVector(ElementHex2()),
+                            facets=_on_surface(mesh, sel), intorder=4)
+            if "t" in kinds:
+                out["t"].append(asm(LinearForm(tangential), fb)
+                                / (pitch / 2 * bl.root_radius * (z1 - z0)))
+            if "m" in kinds:
+                out["m"].append(asm(LinearForm(couple), fb) / (inertia * (z1 - z0)))
+        return [np.stack(out[k], axis=1) for k in kinds]
+
+    Ft, Fm = arc_forms(0, "tm")
     Ut, Um = solve(Ft), solve(Fm)
-    return np.stack([Ft.T @ Ut, Ft.T @ Um, Fm.T @ Um])
+    tt = np.stack([(Ft if d == 0 else arc_forms(d, "t")[0]).T @ Ut for d in read_on])
+    return tt, Ft.T @ Um, Fm.T @ Um
 
 
 def root_spread_matrices(bl: Blank, slices: int, refine: int = 1,
                          cache: bool | str | Path = True) -> np.ndarray:
     """S[k] (k = 0, 1, 2; slices x slices): the along-face shapes of ``root_face_influence``'s
-    force (tt), force-couple (tm, symmetrised, by magnitude) and couple (mm) responses, each
-    scaled symmetrically so that every row sums to one (as ``face_spread_matrices``). The
-    LTCA's ``body_spread = "3d"`` spreads the parts of a tooth's blank share on itself that
-    come from its root couple with S[1] and S[2]. Cached on disk like ``axial_compliance``."""
-    def compute() -> np.ndarray:
-        u = root_face_influence(bl, slices, refine)
-        return np.stack([_sinkhorn_symmetric(0.5 * np.abs(x + x.T)) for x in u])
+    force (tt, S[0] = ``face_spread_matrix``), force-couple (tm, symmetrised, by magnitude)
+    and couple (mm) responses on the loaded tooth, each scaled symmetrically so that every
+    row sums to one (as ``face_spread_matrices``). The LTCA's ``body_spread = "3d"``
+    spreads the parts of a tooth's blank share on itself that come from its root couple
+    with S[1] and S[2]. Thesis pinion, 15 slices, middle row, neighbour / own strip: 0.54
+    (force), 0.30 (couple). Cached on disk like ``axial_compliance``."""
+    return _face_shapes(bl, slices, refine, cache)[[0, OFFSETS, OFFSETS + 1]]
 
-    return _cached("blankroot", f"{bl.key(refine)}-{int(slices)}-sk", compute, cache,
-                   f"gear body root force and couple spread ({bl.teeth} teeth, "
-                   f"{int(slices)} slices)")
+
+def _face_shapes(bl: Blank, slices: int, refine: int, cache: bool | str | Path) -> np.ndarray:
+    """(OFFSETS + 2, slices, slices): the force's shapes S_tt[d] for d = 0 .. OFFSETS - 1,
+    then the force-couple's and the couple's on the loaded tooth (one 3D solve)."""
+    def compute() -> np.ndarray:
+        tt, tm, mm = root_face_influence(bl, slices, refine, read_on=tuple(range(OFFSETS)))
+        return np.stack([_sinkhorn_symmetric(0.5 * np.abs(x + x.T))
+                         for x in (*tt, tm, mm)])
+
+    return _cached("blankshapes", f"{bl.key(refine)}-{int(slices)}-graded", compute, cache,
+                   f"gear body face spread ({bl.teeth} teeth, {int(slices)} slices)")

@@ -37,7 +37,7 @@ import numpy as np
 
 from ..gears.geometry import GearGeometry, pair_geometry
 from ..gears.profile import FlankModifications, flank_deviation
-from .compliance import Influence, half_angle, influence, section_of
+from .compliance import GearSection, Influence, half_angle, influence, section_of
 from .face import coupling_matrix
 from .hertz import contact_approach
 
@@ -219,7 +219,7 @@ def ltca(g1: GearGeometry, g2: GearGeometry, bore1: float, bore2: float, torque:
             blank = Blank(g.teeth, held, sec.root_radius, b, E, nu)
             S = face_spread_matrices(blank, slices, refine, cache)
             Sr = root_spread_matrices(blank, slices, refine, cache)
-            rest, cross, couple = _blank_share_parts(sec, inf, inf.C - rig)
+            rest, cross, couple, _ = _blank_share_parts(sec, inf, inf.C - rig)
             parts.append(((rest, S), (cross, np.stack([Sr[1]] * len(S))),
                           (couple, np.stack([Sr[2]] * len(S)))))
         spread = (rigid, [tuple(p[k] for p in parts) for k in range(3)])
@@ -310,8 +310,8 @@ def ltca(g1: GearGeometry, g2: GearGeometry, bore1: float, bore2: float, torque:
                       else False)
 
 
-def _blank_share_parts(sec, inf: Influence, Cb: np.ndarray
-                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _blank_share_parts(sec: GearSection, inf: Influence, Cb: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """The plane blank share Cb (C's shape) as (rest, cross, couple): a tooth's share on
     itself (same offset) fitted, by least squares over the flank rows, as the response of
     the rim under a rigid tooth to the tooth's root resultant, Cb[i, j] = v_i' B w_j with
@@ -320,7 +320,8 @@ def _blank_share_parts(sec, inf: Influence, Cb: np.ndarray
     v_i = (d_t, -(r_i - r_f) d_t): what the centre-line point at radii[i] reads along the
     line of action of a rim translation and tilt there (d_t: the line of action's
     tangential component). couple: the B_mm term, cross: B_tm and B_mt, on the same tooth
-    only; rest: everything else (the force's term, the fit's residual, teeth apart)."""
+    only; rest: everything else (the force's term, the fit's residual, teeth apart);
+    the fit's rms residual over the block's peak."""
     r = inf.radii
     psi = half_angle(sec, r)
     ar = np.arccos(np.clip(sec.base_radius / r, -1.0, 1.0))
@@ -334,14 +335,17 @@ def _blank_share_parts(sec, inf: Influence, Cb: np.ndarray
     o = inf.offsets.index(0)
     rows = slice(1, None)  # row 0 lies on the root circle
     A = np.einsum("ik,jl->ijkl", V[rows], W[rows]).reshape(-1, 4)
-    B = np.linalg.lstsq(A, Cb[o, rows, o, rows].reshape(-1), rcond=None)[0].reshape(2, 2)
+    y = Cb[o, rows, o, rows].reshape(-1)
+    B = np.linalg.lstsq(A, y, rcond=None)[0]
+    err = float(np.sqrt(np.mean((A @ B - y) ** 2)) / np.abs(y).max())
+    B = B.reshape(2, 2)
     same = np.zeros(Cb.shape)
     for a in range(len(inf.offsets)):
         same[a, :, a, :] = 1.0
     couple = same * np.outer(V[:, 1] * B[1, 1], W[:, 1])[None, :, None, :]
     cross = same * (np.outer(V[:, 0] * B[0, 1], W[:, 1])
                     + np.outer(V[:, 1] * B[1, 0], W[:, 0]))[None, :, None, :]
-    return Cb - couple - cross, cross, couple
+    return Cb - couple - cross, cross, couple, err
 
 
 def _compliance_matrix(cands: list[tuple], infs: list[Influence], Cs: list[np.ndarray],
