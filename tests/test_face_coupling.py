@@ -231,7 +231,7 @@ def test_blank_share_split_into_root_force_and_couple():
     2 % of the block's peak on both thesis gears (measured 0.95 % pinion, 0.44 % wheel).
     The parts add back to the share exactly, nothing is split off between teeth, and the
     couple's part grows with the load's height above the root circle (its arm): on the
-    pinion (measured) 17 % of the share 1.8 mm above the root circle, 57 % at 4.5 mm,
+    pinion (measured) 19 % of the share 1.8 mm above the root circle, 61 % at 4.5 mm,
     which is why its own, narrow, face shape matters (0006, "The blank share's couple")."""
     import dataclasses
 

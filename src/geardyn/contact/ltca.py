@@ -168,8 +168,10 @@ def ltca(g1: GearGeometry, g2: GearGeometry, bore1: float, bore2: float, torque:
     (``geardyn.contact.face.blank_coupling_matrix``); "3d" spreads the blank's whole share
     (the plane compliance less that of the same section with a rigid blank,
     ``GearSection.body_factor``) with the blank's 3D response along the face
-    between teeth d apart (``geardyn.contact.body.face_spread_matrices``); False: slice by
-    slice (hub-to-hub only;
+    between teeth d apart (``geardyn.contact.body.face_spread_matrices``), the parts of a
+    tooth's share on itself that come from its root couple with the couple's own, narrower,
+    3D shape (``_blank_share_parts``, ``geardyn.contact.body.root_spread_matrices``);
+    False: slice by slice (hub-to-hub only;
     a uniform load along the face is unchanged either way)."""
     secs = [section_of(g, bore, E, nu) for g, bore in ((g1, bore1), (g2, bore2))]
     infs = [influence(sec, refine, cache) for sec in secs]
