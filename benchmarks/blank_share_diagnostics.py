@@ -12,9 +12,16 @@ coupling dropped"). No CalculiX: the 3D results are the recorded ones.
 - ``split``: the plane blank share of a tooth on itself fitted on the rigid tooth's root
   resultant (``ltca._blank_share_parts``): fit residual, the couple's share over the flank,
   the 3D blank's uniform-load response against the plane fit (the normalisation check), and
-  the face shapes' middle rows.
+  the face shapes' middle rows;
+- ``interface``: where the plane model's tooth 0 loads its body annulus: the nodal forces the
+  tooth column puts on the root circle's nodes under a unit line-of-action load on the flank
+  (rigid body, so the teeth see the foundation the blank share is measured against), as
+  equivalent uniform widths over the pitch: tangential force a = sqrt(12 sum f_t y^2 /
+  sum f_t), couple (radial forces linear across the tooth) a = sqrt(sum f_r y^3 /
+  (0.15 sum f_r y)), y the arc coordinate across the tooth.
 
-Run: ``PYTHONPATH=src python benchmarks/blank_share_diagnostics.py table|dropped|split``
+Run: ``PYTHONPATH=src python benchmarks/blank_share_diagnostics.py
+table|dropped|split|interface``
 (``table`` computes the blanks' 3D face shapes once, about 50 s a gear, then cached).
 """
 
@@ -141,10 +148,79 @@ def split() -> None:
                   f"{s[m, m + 4] / s[m, m]:.3f}")
 
 
+def interface() -> None:
+    import math
+
+    import scipy.sparse.linalg as sla
+    from skfem import Basis, ElementQuad2, ElementVector, MeshQuad, condense
+
+    from geardyn.contact.compliance import build_mesh, half_angle
+    from geardyn.contact.elasticity import isotropic_stiffness
+
+    for g in _helical_gears():
+        sec = dataclasses.replace(section_of(g, BORE, E, NU), body_factor=1e3)
+        gm = build_mesh(sec, 1)
+        mesh = MeshQuad(gm.points, gm.cells)
+        elem = ElementVector(ElementQuad2())
+        cells = np.arange(mesh.t.shape[1])
+        Kt = isotropic_stiffness(Basis(mesh, elem, intorder=4,
+                                       elements=cells[gm.body_cells:]), sec.E, sec.nu)
+        Kb = isotropic_stiffness(Basis(mesh, elem, intorder=4,
+                                       elements=cells[:gm.body_cells]), sec.E, sec.nu)
+        basis = Basis(mesh, elem, intorder=4)
+        fixed = basis.nodal_dofs[:, gm.bore].ravel()
+        free = np.setdiff1d(np.arange(basis.N), fixed)
+        lu = sla.splu(condense(Kt + sec.body_factor * Kb, D=fixed, expand=False).tocsc())
+        pitch = 2 * math.pi / sec.teeth
+        xy = basis.doflocs
+        rd = np.hypot(xy[0], xy[1])
+        # the root circle's DOFs (edge midpoints lie inside it by the chord's sagitta)
+        on = np.flatnonzero((rd > sec.root_radius * (1 - 1e-3))
+                            & (rd < sec.root_radius * (1 + 1e-9)))
+        comp = np.zeros(basis.N, dtype=int)
+        comp[np.asarray(basis.nodal_dofs[1])] = 1
+        if basis.facet_dofs.size:
+            comp[np.asarray(basis.facet_dofs[1])] = 1
+        keys = [(round(float(xy[0, i]), 12), round(float(xy[1, i]), 12)) for i in on]
+        where = sorted(set(keys))
+        index = {k: n for n, k in enumerate(where)}
+        pts = np.array(where)
+        ang = np.angle(np.exp(1j * (np.arctan2(pts[:, 1], pts[:, 0]) - math.pi / 2)))
+        y = -ang * sec.root_radius  # across tooth 0 (its axis is +y), + on the loaded side
+        e_r = np.stack([-np.sin(ang), np.cos(ang)], axis=1)
+        e_t = np.stack([-np.cos(ang), -np.sin(ang)], axis=1)
+        near = np.abs(ang) < 1.5 * pitch
+        out = []
+        for j in (6, 9, 12):
+            r = gm.radii[j]
+            ar = math.acos(sec.base_radius / r)
+            th = math.pi / 2 - float(half_angle(sec, np.array([r]))[0])
+            radial = np.array([math.cos(th), math.sin(th)])
+            tang = np.array([math.sin(th), -math.cos(th)])
+            F = np.zeros(basis.N)
+            F[basis.nodal_dofs[:, gm.flank[0][j]]] = -(math.cos(ar) * tang
+                                                       + math.sin(ar) * radial)
+            U = np.zeros(basis.N)
+            U[free] = lu.solve(F[free])
+            f = -(Kt @ U)  # what the tooth column puts on the root circle
+            fv = np.zeros((len(where), 2))
+            for i, k in zip(on, keys, strict=True):
+                fv[index[k], comp[i]] += f[i]
+            fr, ft = (fv * e_r).sum(axis=1)[near], (fv * e_t).sum(axis=1)[near]
+            yy, p_len = y[near], pitch * sec.root_radius
+            a_t = math.sqrt(12 * (ft * yy**2).sum() / ft.sum()) / p_len
+            a_m = math.sqrt((fr * yy**3).sum() / (0.15 * (fr * yy).sum())) / p_len
+            out.append(f"{(r - sec.root_radius) * 1e3:.1f} mm: force {a_t:.2f}, "
+                       f"couple {a_m:.2f} (sum f_t {ft.sum():.3f})")
+        print(f"z = {sec.teeth}: equivalent widths / pitch, load above the root circle at "
+              + "; ".join(out))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("what", choices=("table", "dropped", "split"))
-    {"table": table, "dropped": dropped, "split": split}[ap.parse_args().what]()
+    ap.add_argument("what", choices=("table", "dropped", "split", "interface"))
+    {"table": table, "dropped": dropped, "split": split,
+     "interface": interface}[ap.parse_args().what]()
 
 
 if __name__ == "__main__":

@@ -128,7 +128,7 @@ def test_face_spread_between_teeth_flattens_with_their_distance(tmp_path):
     ``face_spread_matrix``; and further from the load the response is spread more evenly
     along the face (Saint-Venant: what reaches another tooth has passed through the
     blank), so the peak-to-lowest ratio of the middle row falls with d. Measured on the
-    thesis pinion (15 slices): 0.21 / 0.077 / 0.068 at the diagonal for d = 0, 1, 2."""
+    thesis pinion (15 slices): 0.16 / 0.085 / 0.069 at the diagonal for d = 0, 1, 2."""
     from geardyn.contact.body import OFFSETS, Blank, face_spread_matrices, face_spread_matrix
 
     bl = Blank(20, 0.01, 0.02, 0.01, 2.1e11, 0.3)
@@ -146,10 +146,10 @@ def test_root_couple_spreads_along_the_face_far_less_than_the_root_force(tmp_pat
     and root couple (S[2]). Each symmetric (reciprocity, with the blank's mirror symmetry)
     with rows summing to one (a uniform load keeps the plane value). A couple on the root
     arc of one strip is nearly self-equilibrated locally (Saint-Venant: its field decays
-    over about the arc's width, a few mm), while the force's part includes the blank's
+    over about the arc's width, a pitch), while the force's part includes the blank's
     torsion, which spreads over the whole face: so the couple's shape is the narrower, on
     every strip. Thesis pinion, 15 slices (measured; docs 0006 "The blank share's couple"):
-    middle row, neighbour / own strip 0.30 for the couple against 0.54 for the force."""
+    middle row, neighbour / own strip 0.41 for the couple against 0.63 for the force."""
     from geardyn.contact.body import Blank, face_spread_matrix, root_spread_matrices
 
     bl = Blank(20, 0.01, 0.02, 0.01, 2.1e11, 0.3)

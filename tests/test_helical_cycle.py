@@ -85,25 +85,15 @@ def test_face_coupling_with_body_axial_follows_the_3d_cycle(cycle):
 
 
 @pytest.mark.slow
-def test_blank_spread_3d_keeps_the_mean_and_second_harmonic(cycle_3d):
+def test_blank_spread_3d_follows_the_3d_cycle(cycle_3d):
     """Face coupling + body axial + the blank's 3D spread along the face
-    (``body_spread = "3d"``, with a tooth's root couple spread by its own narrow 3D shape;
-    0006, "The blank share's couple"): mean STE to 3 % and the second harmonic to 25 %, the
-    tolerances argued above (measured: -1.8 %, 0.91x). Before the couple had its own shape
-    and before the tooth pairs two pitches apart were coupled, the same option gave
-    h2 1.39x and h1 0.28x of the 3D. The first harmonic is the xfail below."""
+    (``body_spread = "3d"``: a tooth's root force and root couple each spread with its own
+    3D shape; 0006, "The blank share's couple"): the mean STE to 3 % and the first two
+    harmonics to 25 %, the tolerances argued above (measured: -2.1 %, 1.09x, 0.92x). The
+    same option spoiled the cycle before (h1 0.28x, h2 1.39x of the 3D): it dropped the
+    coupling of tooth pairs two pitches apart and spread the couple's part like the force's.
+    The misaligned spur pair that needs this option: tests/test_misaligned_ccx.py."""
     ste_3d, m = cycle_3d
     h3, hd = _harmonics(ste_3d), _harmonics(m)
     assert m.mean() == pytest.approx(ste_3d.mean(), rel=0.03)
-    assert hd[1] == pytest.approx(h3[1], rel=0.25)
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 12: with body_spread = \"3d\" the first STE "
-                   "harmonic is 1.30x the 3D cycle's (0006, 'The blank share's couple'); open")
-def test_blank_spread_3d_first_harmonic(cycle_3d):
-    """What the "3d" option should meet: the first harmonic to 25 % (as the coupled model
-    without it, above). Measured: 364 nm against 280 nm (1.30x; 1.20x with the couple
-    spread over the whole pitch instead of half, a sensitivity, not a choice)."""
-    ste_3d, m = cycle_3d
-    assert _harmonics(m)[0] == pytest.approx(_harmonics(ste_3d)[0], rel=0.25)
+    assert hd[:2] == pytest.approx(h3[:2], rel=0.25)

@@ -125,26 +125,16 @@ def test_load_centre_within_tolerance_of_3d(run):
     assert g[True][0]["zc"] == pytest.approx(d[0]["zc"], rel=0.20)
 
 
-def test_body_spread_3d_moves_the_load_centre_beyond_the_rotation_spread(run):
-    """With the blank's whole share of the compliance spread along the face by its own 3D
-    response (``body_spread = "3d"``: force and root couple each with their own shape) and
-    the face coupling, the load centre moves beyond the rotation-only spread's, towards
-    the 3D run's. Measured (geardyn side, no ccx needed): 2.17 mm at 15 slices and this
-    mesh's torque against 2.06 mm (rotation spread, 30 slices)."""
-    d, g = run
-    assert g["spread"][0]["zc"] < g["3d"][0]["zc"] < d[0]["zc"]
-
-
-@pytest.mark.xfail(strict=True, reason="issue 12: with body_spread = \"3d\" the load centre "
-                   "is 0.77 of this mesh's 3D centre (0.82 of mesh 2's; 0006, 'The blank "
-                   "share's couple'); open")
 def test_body_spread_3d_load_centre_within_tolerance_of_3d(run):
-    """With ``body_spread = "3d"`` and the face coupling, the load centre within the
-    xfail's 20 % of the 3D run's (this coarse mesh's centre 6.9 % above the finest
-    mesh's, which extrapolates 5-10 % lower, and the 3D pair's 4 % stiffness bias).
-    Measured: 2.17 mm against 2.83 mm here (15 slices), 2.19 mm against 2.65 mm on mesh 2
-    (about 0.87-0.91 of the extrapolated 2.4-2.5 mm). Before the root couple had its own
-    face shape (and on the blank's coarser radial mesh) it passed at 2.46 mm, but the
-    same option then spoiled the helical cycle (tests/test_helical_cycle.py)."""
+    """With the blank's whole share of the compliance spread along the face by its own 3D
+    response (``body_spread = "3d"``: a tooth's root force and root couple each with its
+    own shape) and the face coupling, the load centre is where the 3D contact run puts it,
+    to the tolerance argued for the xfail above (20 %: this coarse mesh's centre 6.9 %
+    above the finest mesh's, which extrapolates 5-10 % lower, and the 3D pair's 4 %
+    stiffness bias), and beyond the rotation-only spread's. Measured (geardyn side): 2.30
+    mm against this mesh's 2.83 mm (15 slices; -19 %: within the tolerance by little, the
+    coarse 3D mesh being the far one), 2.32 mm against mesh 2's 2.65 mm (-12 %; about
+    0.93-0.97 of its extrapolated 2.4-2.5 mm); the rotation-only spread 2.06 mm."""
     d, g = run
     assert g["3d"][0]["zc"] == pytest.approx(d[0]["zc"], rel=0.20)
+    assert g["3d"][0]["zc"] > g["spread"][0]["zc"]

@@ -252,8 +252,8 @@ def face_spread_matrices(bl: Blank, slices: int, refine: int = 1,
     ``body_spread = "3d"`` spreads the blank's share of the plane compliance between
     contacts on teeth d apart with S[d] (teeth further apart: the last), except the parts
     of a tooth's share on itself that come from its root couple (``root_spread_matrices``).
-    Thesis pinion, 15 slices: the middle row peaks at 0.21 on its own strip for d = 0,
-    0.077 for d = 1, flat for d = 2 (0.068). Cached on disk like ``axial_compliance``."""
+    Thesis pinion, 15 slices: the middle row peaks at 0.16 on its own strip for d = 0,
+    0.085 for d = 1, flat for d = 2 (0.069). Cached on disk like ``axial_compliance``."""
     return _face_shapes(bl, slices, refine, cache)[:OFFSETS]
 
 
@@ -263,18 +263,23 @@ def root_face_influence(bl: Blank, slices: int, refine: int = 1,
     """(tt, tm, mm): the blank's response along the face (bore held, as
     ``axial_compliance``) to the two parts of a tooth's root resultant on tooth 0's root arc
     over face strip j, read by their conjugate means over strip i: t, a tangential force
-    (a uniform tangential traction over the arc, half a pitch wide, 1 N; read: the mean
-    tangential displacement, m) and m, a couple about the arc's middle (a traction along
-    the tooth's axis, linear across the arc's chord, no net force, 1 N m; read: the
-    conjugate rotation, rad). tt (len(read_on), slices, slices): read on the arcs of the
-    teeth d = read_on pitches away (the load stays on tooth 0); tm: the tangential reading
-    on tooth 0 under the couple (reciprocity: the couple's reading under the force is its
-    transpose); mm: the couple's on tooth 0. Mesh: ``_blank_mesh`` with one element per
-    strip along the face and 5 refine elements bore to root graded towards the root circle
-    (the near field of a one-strip load: shapes within 2 % of a mesh twice as fine round
-    the circumference or with 8 radial elements, 0006 "The blank share's couple"). The
-    couple's response stays near its strip (the rim's local tilt under the tooth), the
-    force's spreads over the face (the blank's torsion).
+    (a uniform tangential traction over the arc, 1 N; read: the mean tangential
+    displacement, m) and m, a couple about the arc's middle (a traction along the tooth's
+    axis, linear across the arc's chord, no net force, 1 N m; read: the conjugate
+    rotation, rad). The arc is the tooth's whole pitch on the root circle: where the plane
+    model's tooth column meets its body annulus (``compliance.build_mesh``), i.e. where
+    the blank whose share these shapes spread is loaded (the plane interface forces'
+    equivalent uniform width: 0.8-1.0 of the pitch for the force, 0.76-0.86 for the
+    couple where it matters; 0006, "The blank share's couple").
+
+    tt (len(read_on), slices, slices): read on the arcs of the teeth d = read_on pitches
+    away (the load stays on tooth 0); tm: the tangential reading on tooth 0 under the
+    couple (reciprocity: the couple's reading under the force is its transpose); mm: the
+    couple's on tooth 0. Mesh: ``_blank_mesh`` with one element per strip along the face
+    and 5 refine elements bore to root graded towards the root circle (the near field of
+    a one-strip load: shapes within 2 % of a mesh twice as fine round the circumference or
+    with 8 radial elements). The couple's response stays near its strip (the rim's local
+    tilt under the tooth), the force's spreads over the face (the blank's torsion).
 
     >>> tt, tm, mm = root_face_influence(Blank(20, 0.01, 0.02, 0.01, 2.1e11, 0.3), 3, 1)
     >>> bool(mm[1, 1] > 0) and bool(mm[0, 2] / mm[1, 1] < tt[0, 0, 2] / tt[0, 1, 1])
@@ -285,7 +290,7 @@ def root_face_influence(bl: Blank, slices: int, refine: int = 1,
     mesh, zz = _blank_mesh(bl, refine, nz=int(slices), nr=5 * refine, graded=True)
     basis, solve = _held_solver(bl, mesh)
     pitch = 2 * math.pi / bl.teeth
-    half = bl.root_radius * math.sin(pitch / 4)  # half chord of the arc
+    half = bl.root_radius * math.sin(pitch / 2)  # half chord of the arc (one pitch)
     inertia = 2.0 * half**3 / 3.0  # of the chord, per m of face: int y^2 dy
 
     def tangential(v, w):
@@ -303,13 +308,13 @@ def root_face_influence(bl: Blank, slices: int, refine: int = 1,
             def sel(x, z0=z0, z1=z1):
                 rr = np.hypot(x[0], x[1])
                 a = np.angle(np.exp(1j * (np.arctan2(x[1], x[0]) - d * pitch)))
-                return ((rr > bl.root_radius * 0.98) & (np.abs(a) < pitch / 4 + 1e-12)
+                return ((rr > bl.root_radius * 0.98) & (np.abs(a) < pitch / 2 + 1e-12)
                         & (x[2] > z0) & (x[2] < z1))
             fb = FacetBasis(mesh, ElementVector(ElementHex2()),
                             facets=_on_surface(mesh, sel), intorder=4)
             if "t" in kinds:
                 out["t"].append(asm(LinearForm(tangential), fb)
-                                / (pitch / 2 * bl.root_radius * (z1 - z0)))
+                                / (pitch * bl.root_radius * (z1 - z0)))
             if "m" in kinds:
                 out["m"].append(asm(LinearForm(couple), fb) / (inertia * (z1 - z0)))
         return [np.stack(out[k], axis=1) for k in kinds]
@@ -327,8 +332,8 @@ def root_spread_matrices(bl: Blank, slices: int, refine: int = 1,
     and couple (mm) responses on the loaded tooth, each scaled symmetrically so that every
     row sums to one (as ``face_spread_matrices``). The LTCA's ``body_spread = "3d"``
     spreads the parts of a tooth's blank share on itself that come from its root couple
-    with S[1] and S[2]. Thesis pinion, 15 slices, middle row, neighbour / own strip: 0.54
-    (force), 0.30 (couple). Cached on disk like ``axial_compliance``."""
+    with S[1] and S[2]. Thesis pinion, 15 slices, middle row, neighbour / own strip: 0.63
+    (force), 0.41 (couple). Cached on disk like ``axial_compliance``."""
     return _face_shapes(bl, slices, refine, cache)[[0, OFFSETS, OFFSETS + 1]]
 
 
@@ -340,5 +345,5 @@ def _face_shapes(bl: Blank, slices: int, refine: int, cache: bool | str | Path) 
         return np.stack([_sinkhorn_symmetric(0.5 * np.abs(x + x.T))
                          for x in (*tt, tm, mm)])
 
-    return _cached("blankshapes", f"{bl.key(refine)}-{int(slices)}-graded", compute, cache,
-                   f"gear body face spread ({bl.teeth} teeth, {int(slices)} slices)")
+    return _cached("blankshapes", f"{bl.key(refine)}-{int(slices)}-graded-pitch", compute,
+                   cache, f"gear body face spread ({bl.teeth} teeth, {int(slices)} slices)")
