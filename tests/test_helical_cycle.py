@@ -73,7 +73,7 @@ def test_face_coupling_with_body_axial_follows_the_3d_cycle(cycle):
     """Face coupling + the body's axial compliance against the 3D cycle: the mean STE to
     3 % (the 3D mesh 1 is 1.7 % stiffer than mesh 2 at one position, and C3D20R
     converges from the stiff side: measured 2.0 %), the first two harmonics to 25 %
-    (measured +12 % and -1 %): over the 12 positions the 3D/LTCA ratio scatters by
+    (measured +11 % and -3 %): over the 12 positions the 3D/LTCA ratio scatters by
     +-0.3 % of the mean STE (60 nm), a fifth of the first harmonic's 280 nm. The slices
     alone miss both (mean 18 % stiff, first harmonic 1.9x), so the test tells the
     models apart."""
