@@ -47,6 +47,18 @@ def cycle():
     return ste_3d, models
 
 
+@pytest.fixture(scope="module")
+def cycle_3d(cycle):
+    """The 3D cycle and the LTCA with face coupling, body axial and ``body_spread = "3d"``
+    (the blank's 3D face shapes: about 100 s of 3D FE for the two gears, cached on disk)."""
+    gb = geardyn.load(DECK).gearbox
+    g1, g2 = gb.gears["g1"].geometry, gb.gears["g2"].geometry
+    pos = np.array([r["position"] for r in DATA["runs"]])
+    r = ltca(g1, g2, BORE, BORE, T0, E, NU, positions=DATA["positions_per_cycle"], slices=15,
+             face_coupling=True, body_axial=True, body_spread="3d")
+    return cycle[0], np.asarray(r.ste)[pos]
+
+
 def test_3d_first_harmonic_is_about_half_the_slice_models(cycle):
     """The issue's reading of another 3D run (face-wise load spreading cuts the slice
     model's first STE harmonic to about half) holds for ours: measured 280 nm against
@@ -61,7 +73,7 @@ def test_face_coupling_with_body_axial_follows_the_3d_cycle(cycle):
     """Face coupling + the body's axial compliance against the 3D cycle: the mean STE to
     3 % (the 3D mesh 1 is 1.7 % stiffer than mesh 2 at one position, and C3D20R
     converges from the stiff side: measured 2.0 %), the first two harmonics to 25 %
-    (measured +12 % and -1 %): over the 12 positions the 3D/LTCA ratio scatters by
+    (measured +11 % and -3 %): over the 12 positions the 3D/LTCA ratio scatters by
     +-0.3 % of the mean STE (60 nm), a fifth of the first harmonic's 280 nm. The slices
     alone miss both (mean 18 % stiff, first harmonic 1.9x), so the test tells the
     models apart."""
@@ -70,3 +82,18 @@ def test_face_coupling_with_body_axial_follows_the_3d_cycle(cycle):
     assert m["coupled"].mean() == pytest.approx(ste_3d.mean(), rel=0.03)
     assert hc[:2] == pytest.approx(h3[:2], rel=0.25)
     assert abs(m["slices"].mean() / ste_3d.mean() - 1) > 0.1 and hs[0] > 1.5 * h3[0]
+
+
+@pytest.mark.slow
+def test_blank_spread_3d_follows_the_3d_cycle(cycle_3d):
+    """Face coupling + body axial + the blank's 3D spread along the face
+    (``body_spread = "3d"``: a tooth's root force and root couple each spread with its own
+    3D shape; 0006, "The blank share's couple"): the mean STE to 3 % and the first two
+    harmonics to 25 %, the tolerances argued above (measured: -2.1 %, 1.09x, 0.92x). The
+    same option spoiled the cycle before (h1 0.28x, h2 1.39x of the 3D): it dropped the
+    coupling of tooth pairs two pitches apart and spread the couple's part like the force's.
+    The misaligned spur pair that needs this option: tests/test_misaligned_ccx.py."""
+    ste_3d, m = cycle_3d
+    h3, hd = _harmonics(ste_3d), _harmonics(m)
+    assert m.mean() == pytest.approx(ste_3d.mean(), rel=0.03)
+    assert hd[:2] == pytest.approx(h3[:2], rel=0.25)

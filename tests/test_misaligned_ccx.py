@@ -127,12 +127,14 @@ def test_load_centre_within_tolerance_of_3d(run):
 
 def test_body_spread_3d_load_centre_within_tolerance_of_3d(run):
     """With the blank's whole share of the compliance spread along the face by its own 3D
-    response (``body_spread = "3d"``) and the face coupling, the load centre is where the
-    3D contact run puts it, to the tolerance argued for the xfail above (20 %: this coarse
-    mesh's centre 6.9 % above the finest mesh's, which extrapolates 5-10 % lower, and the
-    3D pair's 4 % stiffness bias). Measured on the benchmark's setting (30 slices):
-    2.46 mm against 2.65 mm on mesh 2; here 15 slices against this mesh's 2.83 mm."""
+    response (``body_spread = "3d"``: a tooth's root force and root couple each with its
+    own shape) and the face coupling, the load centre is where the 3D contact run puts it,
+    to the tolerance argued for the xfail above (20 %: this coarse mesh's centre 6.9 %
+    above the finest mesh's, which extrapolates 5-10 % lower, and the 3D pair's 4 %
+    stiffness bias), and beyond the rotation-only spread's. Measured (geardyn side): 2.30
+    mm against this mesh's 2.83 mm (15 slices; -19 %: within the tolerance by little, the
+    coarse 3D mesh being the far one), 2.32 mm against mesh 2's 2.65 mm (-12 %; about
+    0.93-0.97 of its extrapolated 2.4-2.5 mm); the rotation-only spread 2.06 mm."""
     d, g = run
     assert g["3d"][0]["zc"] == pytest.approx(d[0]["zc"], rel=0.20)
     assert g["3d"][0]["zc"] > g["spread"][0]["zc"]
-
