@@ -5,10 +5,11 @@ on the thesis benchmark gearbox (126 DOFs) and the ten-shaft 50,040-DOF train
 (examples/large/ten_shafts.py). Best of several repeats; the system is built once (its
 build time is printed apart). Also: a misaligned LTCA of the thesis pair (24 positions,
 15 slices, 10 um across the face) with the compliance cached, against the aligned one
-(target: under 2 s), also with the face coupling and with the bodies' axial compliance;
-and the whole misalignment loop on the benchmark (both meshes' stiffness and STE from
-the LTCA, ``ltca.misalignment = "system"``: deck load, LTCAs and static solves until the
-mismatch settles; target: under 30 s), against the deck load with aligned LTCAs.
+(target: under 2 s), also with the face coupling, the bodies' axial compliance and the
+blank's 3D spread; and the whole misalignment loop on the benchmark (both meshes'
+stiffness and STE from the LTCA, ``ltca.misalignment = "system"``: deck load, LTCAs and
+static solves until the mismatch settles; target: under 30 s), against the deck load with
+aligned LTCAs.
 Run: ``.venv/bin/python benchmarks/static.py [--json]``.
 """
 
@@ -90,10 +91,14 @@ def main() -> None:
                                face_coupling=True), 3)
     t_all = _best(lambda: ltca(g1, g2, 0.0125, 0.0125, 100.0, misalignment=10e-6,
                                face_coupling=True, body_axial=True), 3)
+    # the blank's 3D face shapes (body_spread = "3d"): computed once per gear, then cached
+    ltca(g1, g2, 0.0125, 0.0125, 100.0, face_coupling=True, body_spread="3d")
+    t_3d = _best(lambda: ltca(g1, g2, 0.0125, 0.0125, 100.0, misalignment=10e-6,
+                              face_coupling=True, body_axial=True, body_spread="3d"), 3)
     print(f"  with face coupling {t_cpl:.3f} s, with coupling and body axial compliance "
-          f"{t_all:.3f} s")
+          f"{t_all:.3f} s, and with the blank's 3D spread {t_3d:.3f} s")
     rows.append({"case": "misaligned ltca, coupled", "ltca_s": t_cpl,
-                 "with_body_s": t_all})
+                 "with_body_s": t_all, "with_3d_spread_s": t_3d})
     from geardyn.static.loop import close_loop
 
     deck = ROOT / "examples" / "draca2006" / "benchmark-consistent.toml"

@@ -16,9 +16,9 @@ aligned control at the same position centred to 0.001 mm on every mesh).
 
 What the 3D says, and what this file pins down:
 - the 3D load runs much further to the loaded end than the LTCA's: load centre 2.65 mm
-  (mesh 2) against 1.39 mm (slices) and 1.57 mm (face coupling); that open disagreement
-  is recorded as a strict xfail (``test_load_centre_within_tolerance_of_3d``), so that a
-  change of the LTCA that closes it shows up;
+  (mesh 2) against 1.39 mm (slices) and 1.57 mm (face coupling): the plain coupling
+  misses the 20 % tolerance (``test_plain_face_coupling_falls_short_of_3d``), the
+  coupling with the blank's 3D spread along the face (``body_spread = "3d"``) meets it;
 - face coupling moves the centre the 3D's way (it does: 1.39 -> 1.57 mm);
 - the benchmark's own set-up: the rigid tilt read back on the pinion bore is the imposed
   mismatch, and the contact forces balance the rigid body's moment reactions.
@@ -95,7 +95,7 @@ def test_face_coupling_moves_the_load_centre_towards_the_3d(run):
     1.382, 1.558, 2.833 mm; benchmark mesh 2: 1.393, 1.570, 2.651 mm). The reference is
     the 3D run; the ordering is what the coupling claims (a plate carries the loaded
     end's deflection to its neighbours, so more load goes there) and what the 3D shows,
-    by far more than the coupling gives (the xfail below)."""
+    by far more than the coupling gives (the miss below)."""
     d, g = run
     assert 0 < g[False][0]["zc"] < g[True][0]["zc"] < d[0]["zc"]
 
@@ -110,26 +110,26 @@ def test_body_spread_moves_the_load_centre_further_towards_the_3d(run):
     assert g[True][0]["zc"] < g["spread"][0]["zc"] < d[0]["zc"]
 
 
-@pytest.mark.xfail(strict=True, reason="issue 12: under a linear mismatch the 3D pair's "
-                   "load centre is 1.7-1.8x the face-coupled LTCA's (0006, 'Misaligned pair "
-                   "against 3D contact'); open")
-def test_load_centre_within_tolerance_of_3d(run):
-    """What the LTCA should meet: its face-coupled load centre within 20 % of the 3D
-    run's. Tolerance: this coarse mesh's centre is 6.9 % above the benchmark's mesh 2
-    (2.833 vs 2.651 mm; mesh 1 2.741) and mesh 2 extrapolates a further 5-10 % down (the
-    refinement sequence is not in the asymptotic range: 13-18 % from this mesh), and the
-    3D pair is 4 % stiffer than the plane LTCA under the aligned load at this position
-    (mesh 2 STE ratio 0.958), which a foundation's centre follows. Measured here: 1.558
-    against 2.833 mm (-45 %)."""
+def test_plain_face_coupling_falls_short_of_3d(run):
+    """The tolerance the LTCA must meet under a linear mismatch: its load centre within
+    20 % of the 3D run's. Tolerance: this coarse mesh's centre is 6.9 % above the
+    benchmark's mesh 2 (2.833 vs 2.651 mm; mesh 1 2.741) and mesh 2 extrapolates a further
+    5-10 % down (the refinement sequence is not in the asymptotic range: 13-18 % from this
+    mesh), and the 3D pair is 4 % stiffer than the plane LTCA under the aligned load at
+    this position (mesh 2 STE ratio 0.958), which a foundation's centre follows. The face
+    coupling alone (the tooth plate, the blank slice by slice) does not meet it: measured
+    1.558 against 2.833 mm (-45 %): the blank's own spread along the face is what it
+    lacks (``body_spread = "3d"``, next test; 0006). Checked as a miss so that a change
+    of the plain coupling that closes the gap shows up here."""
     d, g = run
-    assert g[True][0]["zc"] == pytest.approx(d[0]["zc"], rel=0.20)
+    assert g[True][0]["zc"] < 0.8 * d[0]["zc"]
 
 
 def test_body_spread_3d_load_centre_within_tolerance_of_3d(run):
     """With the blank's whole share of the compliance spread along the face by its own 3D
     response (``body_spread = "3d"``: a tooth's root force and root couple each with its
     own shape) and the face coupling, the load centre is where the 3D contact run puts it,
-    to the tolerance argued for the xfail above (20 %: this coarse mesh's centre 6.9 %
+    to the tolerance argued in the test above (20 %: this coarse mesh's centre 6.9 %
     above the finest mesh's, which extrapolates 5-10 % lower, and the 3D pair's 4 %
     stiffness bias), and beyond the rotation-only spread's. Measured (geardyn side): 2.30
     mm against this mesh's 2.83 mm (15 slices; -19 %: within the tolerance by little, the
