@@ -175,36 +175,56 @@ def tangential_face_influence(bl: Blank, slices: int, refine: int = 1,
     >>> bool(np.allclose(u, u.T, rtol=1e-6)) and bool(u[1, 1] > u[0, 2] > 0)
     True
     """
+    mesh, zz = _blank_mesh(bl, refine, nz=int(slices), nr=3 * refine)
+    _, solve = _held_solver(bl, mesh)
+    pitch = 2 * math.pi / bl.teeth
+    arc = 2 * math.pi if ring else pitch / 2
+    half = None if ring else pitch / 4
+
+    def loads(d: int) -> np.ndarray:
+        return _strip_loads(bl, mesh, zz, d, half, ((_tangential, arc * bl.root_radius),),
+                            intorder=3)[0]
+
+    F = loads(0)
+    U = solve(F)
+    u = np.stack([(F if d == 0 else loads(d)).T @ U for d in read_on])
+    return u[0] if len(read_on) == 1 else u
+
+
+def _tangential(v, w):
+    """Linear-form kernel of a unit traction along e_theta (counter-clockwise)."""
+    a = np.arctan2(w.x[1], w.x[0])
+    return -np.sin(a) * v[0] + np.cos(a) * v[1]
+
+
+def _couple(v, w):
+    """Linear-form kernel of a traction along tooth 0's axis (+x), linear in y."""
+    return v[0] * w.x[1]
+
+
+def _strip_loads(bl: Blank, mesh, zz: np.ndarray, d: int, half_arc: float | None,
+                 forms: tuple, intorder: int) -> list[np.ndarray]:
+    """Per (kernel, size) of ``forms``: the (n_dof, strips) load vectors of the kernel over
+    tooth d's root arc (angles within ``half_arc`` of d pitches; None: the whole circle)
+    on each face strip zz[j]..zz[j + 1], divided by size times the strip's width (size:
+    the arc length for a unit force, the chord's second moment for a unit couple)."""
     from skfem import ElementHex2, ElementVector, FacetBasis, LinearForm, asm
 
-    mesh, zz = _blank_mesh(bl, refine, nz=int(slices), nr=3 * refine)
-    basis, solve = _held_solver(bl, mesh)
     pitch = 2 * math.pi / bl.teeth
+    out: list[list[np.ndarray]] = [[] for _ in forms]
+    for j in range(len(zz) - 1):
+        z0, z1 = zz[j], zz[j + 1]
 
-    def tangential(v, w):
-        a = np.arctan2(w.x[1], w.x[0])
-        return -np.sin(a) * v[0] + np.cos(a) * v[1]
-
-    def arc_forms(d: int) -> np.ndarray:  # (n_dof, slices): tooth d's arc, strip by strip
-        forms = []
-        for j in range(int(slices)):
-            z0, z1 = zz[j], zz[j + 1]
-
-            def sel(x, z0=z0, z1=z1):
-                rr = np.hypot(x[0], x[1])
-                a = np.angle(np.exp(1j * (np.arctan2(x[1], x[0]) - d * pitch)))
-                return ((rr > bl.root_radius * 0.98) & (ring | (np.abs(a) < pitch / 4 + 1e-12))
-                        & (x[2] > z0) & (x[2] < z1))
-            fb = FacetBasis(mesh, ElementVector(ElementHex2()),
-                            facets=_on_surface(mesh, sel), intorder=3)
-            arc = 2 * math.pi if ring else pitch / 2
-            forms.append(asm(LinearForm(tangential), fb) / (arc * bl.root_radius * (z1 - z0)))
-        return np.stack(forms, axis=1)
-
-    F = arc_forms(0)
-    U = solve(F)
-    u = np.stack([(F if d == 0 else arc_forms(d)).T @ U for d in read_on])
-    return u[0] if len(read_on) == 1 else u
+        def sel(x, z0=z0, z1=z1):
+            rr = np.hypot(x[0], x[1])
+            a = np.angle(np.exp(1j * (np.arctan2(x[1], x[0]) - d * pitch)))
+            on_arc = True if half_arc is None else np.abs(a) < half_arc + 1e-12
+            return (rr > bl.root_radius * 0.98) & on_arc & (x[2] > z0) & (x[2] < z1)
+        fb = FacetBasis(mesh, ElementVector(ElementHex2()), facets=_on_surface(mesh, sel),
+                        intorder=intorder)
+        for k, (kernel, size) in enumerate(forms):
+            out[k].append(asm(LinearForm(kernel), fb) / (size * (z1 - z0)))
+    return [np.stack(o, axis=1) for o in out]
 
 
 def _cached(name: str, key: str, compute, cache: bool | str | Path, what: str) -> np.ndarray:
@@ -285,43 +305,17 @@ def root_face_influence(bl: Blank, slices: int, refine: int = 1,
     >>> bool(mm[1, 1] > 0) and bool(mm[0, 2] / mm[1, 1] < tt[0, 0, 2] / tt[0, 1, 1])
     True
     """
-    from skfem import ElementHex2, ElementVector, FacetBasis, LinearForm, asm
-
     mesh, zz = _blank_mesh(bl, refine, nz=int(slices), nr=5 * refine, graded=True)
-    basis, solve = _held_solver(bl, mesh)
+    _, solve = _held_solver(bl, mesh)
     pitch = 2 * math.pi / bl.teeth
     half = bl.root_radius * math.sin(pitch / 2)  # half chord of the arc (one pitch)
     inertia = 2.0 * half**3 / 3.0  # of the chord, per m of face: int y^2 dy
-
-    def tangential(v, w):
-        a = np.arctan2(w.x[1], w.x[0])
-        return -np.sin(a) * v[0] + np.cos(a) * v[1]
-
-    def couple(v, w):  # tooth 0's axis is +x: traction along x, linear in y
-        return v[0] * w.x[1]
-
-    def arc_forms(d: int, kinds: str) -> list[np.ndarray]:  # (n_dof, slices) per kind
-        out: dict[str, list[np.ndarray]] = {k: [] for k in kinds}
-        for j in range(int(slices)):
-            z0, z1 = zz[j], zz[j + 1]
-
-            def sel(x, z0=z0, z1=z1):
-                rr = np.hypot(x[0], x[1])
-                a = np.angle(np.exp(1j * (np.arctan2(x[1], x[0]) - d * pitch)))
-                return ((rr > bl.root_radius * 0.98) & (np.abs(a) < pitch / 2 + 1e-12)
-                        & (x[2] > z0) & (x[2] < z1))
-            fb = FacetBasis(mesh, ElementVector(ElementHex2()),
-                            facets=_on_surface(mesh, sel), intorder=4)
-            if "t" in kinds:
-                out["t"].append(asm(LinearForm(tangential), fb)
-                                / (pitch * bl.root_radius * (z1 - z0)))
-            if "m" in kinds:
-                out["m"].append(asm(LinearForm(couple), fb) / (inertia * (z1 - z0)))
-        return [np.stack(out[k], axis=1) for k in kinds]
-
-    Ft, Fm = arc_forms(0, "tm")
+    force = (_tangential, pitch * bl.root_radius)
+    Ft, Fm = _strip_loads(bl, mesh, zz, 0, pitch / 2, (force, (_couple, inertia)), intorder=4)
     Ut, Um = solve(Ft), solve(Fm)
-    tt = np.stack([(Ft if d == 0 else arc_forms(d, "t")[0]).T @ Ut for d in read_on])
+    tt = np.stack([(Ft if d == 0 else
+                    _strip_loads(bl, mesh, zz, d, pitch / 2, (force,), intorder=4)[0]).T @ Ut
+                   for d in read_on])
     return tt, Ft.T @ Um, Fm.T @ Um
 
 
