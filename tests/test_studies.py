@@ -147,6 +147,8 @@ def test_parse_variant_gives_the_same_deck_and_gearbox():
             changed = ev.changed_tables(study.base_si, v.sets)
             fast, full = parse_variant(raw, ctx.deck, changed), parse_deck(raw, changed)
             assert fast == full and fast.model_fields_set == full.model_fields_set
+            # the depth and range checks under the set paths only: the same deck
+            assert parse_variant(raw, ctx.deck, changed, ev.changed_paths(v.sets)) == full
             assert to_gearbox(fast, (ctx.deck, ctx.gearbox)) == to_gearbox(full)
 
 
@@ -163,6 +165,12 @@ BAD_SETS = [
     [("bearings.b1.kx", DEEP)],  # 3 keys + 63 lists: deeper than MAX_DEPTH = 64
     [("name", "x"), ("bearings.b6.scale", 3.0)],  # a valid one
     [("meshes.m34.gears", ["g2", "g1"])],  # the deck-level check: one mesh per gear pair
+    # the checks under the set paths only (geardyn.deck.parse_variant's paths): a
+    # wildcard inside the path, a list index, two paths where the second is the bad one
+    [("meshes.*.alpha", 2000.0)],
+    [("shafts.input.sections.1.outer_diameter", 1e9)],
+    [("bearings.b1.scale", 2.0), ("bearings.*.kx", 1e25)],
+    [("shafts.input.sections.0.length", DEEP)],
 ]
 
 

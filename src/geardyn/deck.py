@@ -932,7 +932,8 @@ def _table_adapter(name: str):
     return ta
 
 
-def parse_variant(raw: dict, base: Deck, changed: Collection[str]) -> Deck:
+def parse_variant(raw: dict, base: Deck, changed: Collection[str],
+                  paths: Collection[tuple[str, ...]] | None = None) -> Deck:
     """``parse_deck(raw, changed)`` for a deck dict that differs from the accepted deck
     ``base`` (``raw`` made from its dump) in the top-level tables ``changed`` only.
 
@@ -940,10 +941,19 @@ def parse_variant(raw: dict, base: Deck, changed: Collection[str]) -> Deck:
     own models (frozen: validated values that depend on their table alone), and the
     deck-level checks run on the whole deck; then the nesting-depth and range checks of
     ``parse_deck`` on the changed tables. Equal to ``parse_deck(raw, changed)``; on any
-    schema error it calls ``parse_deck`` itself, so the error is the same too."""
+    schema error it calls ``parse_deck`` itself, so the error is the same too.
+
+    ``paths``: the key paths (``*``: any key) at which ``raw`` was set (``--set``
+    syntax split at the dots), when it is known that nothing else differs from the base's
+    dump: the nesting-depth and range checks then look only at the values under those
+    paths. Every other value is the base's own raw value, and a validated field depends
+    on its own raw value alone (the models are frozen, their field validators convert
+    one value and the model validators only check), so it passed with the base. Same
+    result and the same first error (the checks keep their order)."""
     fields = Deck.model_fields
+    deep = _too_deep(raw, changed) if paths is None else _too_deep_at(raw, paths)
     if (not changed or any(k not in fields or k not in raw for k in changed)
-            or any(k not in fields for k in raw) or _too_deep(raw, changed)):
+            or any(k not in fields for k in raw) or deep):
         return parse_deck(raw, changed)
     try:
         values = {k: getattr(base, k) for k in fields}
@@ -958,10 +968,31 @@ def parse_variant(raw: dict, base: Deck, changed: Collection[str]) -> Deck:
     from .limits import check_ranges
 
     try:
-        check_ranges(deck, raw, only=changed)
+        check_ranges(deck, raw, only=changed, paths=paths)
     except ValueError as exc:
         raise DeckError(exc.args[-1]) from None
     return deck
+
+
+def _too_deep_at(raw: dict, paths: Collection[tuple[str, ...]]) -> bool:
+    """``_too_deep`` of a deck dict made from an accepted deck's dump by setting values at
+    the key ``paths`` (``*``: every key or index there): only the values set there can
+    nest deeper than the base did."""
+    for p in paths:
+        nodes: list = [raw]
+        for key in p:
+            below: list = []
+            for n in nodes:
+                if isinstance(n, dict):
+                    below.extend(n.values() if key == "*" else [n[key]] if key in n else [])
+                elif isinstance(n, list):
+                    below.extend(n if key == "*" else
+                                 [n[int(key)]] if key.lstrip("-").isdigit()
+                                 and -len(n) <= int(key) < len(n) else [])
+            nodes = below
+        if any(len(p) + nesting_depth(n, MAX_DEPTH - len(p)) > MAX_DEPTH for n in nodes):
+            return True
+    return False
 
 
 def _too_deep(raw: dict, changed: Collection[str] | None) -> bool:

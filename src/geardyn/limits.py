@@ -111,7 +111,8 @@ def _fmt(x: float, unit: str) -> str:
 
 
 def check_ranges(deck: Any, raw: dict | None = None,
-                 only: Collection[str] | None = None) -> list[str]:
+                 only: Collection[str] | None = None,
+                 paths: Collection[tuple[str, ...]] | None = None) -> list[str]:
     """Check every quantity of a parsed deck against RANGES (with ``only``: the
     quantities of those top-level tables, in the same order).
 
@@ -125,6 +126,10 @@ def check_ranges(deck: Any, raw: dict | None = None,
     only : collection of str, optional
         Top-level field names of the deck to check (a study variant's changed tables; the
         others passed already); None: all.
+    paths : collection of tuple of str, optional
+        Key paths (``*``: any key) below which to check, the rest skipped (the values a
+        study variant sets; see ``geardyn.deck.parse_variant``); every quantity below a
+        list is checked. None: no restriction. The checks keep their order.
 
     Returns
     -------
@@ -169,10 +174,14 @@ def check_ranges(deck: Any, raw: dict | None = None,
             found.append(f"{where} = {_fmt(x, r.unit)} is outside the usual range "
                          f"{_fmt(ulo, r.unit)} to {_fmt(uhi, r.unit)}{hint}")
 
-    def walk(obj: Any, path: tuple) -> None:
+    def walk(obj: Any, path: tuple, pats: list[tuple[str, ...]] | None) -> None:
+        # pats: the remaining parts of the paths that reach obj, or None: check all below
         if isinstance(obj, BaseModel):
             for name, r in _field_ranges(type(obj)):
                 if only is not None and not path and name not in only:
+                    continue
+                sub = _below(pats, name)
+                if sub == []:
                     continue
                 v = getattr(obj, name)
                 if isinstance(v, BaseModel | dict | list | tuple):
@@ -181,20 +190,36 @@ def check_ranges(deck: Any, raw: dict | None = None,
                             for i, e in enumerate(v):
                                 leaf(path + (name, i), r, e)
                     else:
-                        walk(v, path + (name,))
+                        walk(v, path + (name,), sub)
                 elif r is not None:  # a value without a range has nothing to check
                     leaf(path + (name,), r, v)
         elif isinstance(obj, dict):
             for k, v in obj.items():
-                walk(v, path + (k,))
+                sub = _below(pats, k)
+                if sub != []:
+                    walk(v, path + (k,), sub)
         elif isinstance(obj, list | tuple):
             for i, v in enumerate(obj):
-                walk(v, path + (i,))
+                walk(v, path + (i,), None)
 
-    walk(deck, ())
+    walk(deck, (), None if paths is None else [tuple(p) for p in paths])
     for msg in found:
         warnings.warn(msg, UserWarning, stacklevel=3)
     return found
+
+
+def _below(pats: list[tuple[str, ...]] | None, key: Any) -> list[tuple[str, ...]] | None:
+    """The parts of the paths ``pats`` left below ``key`` (``*`` matches any key): None
+    when one of them ends there (everything below is checked), [] when none reaches it."""
+    if pats is None:
+        return None
+    out = []
+    for p in pats:
+        if p[0] == "*" or p[0] == key:
+            if len(p) == 1:
+                return None
+            out.append(p[1:])
+    return out
 
 
 def memory_limit() -> int:

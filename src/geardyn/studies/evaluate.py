@@ -83,6 +83,12 @@ def changed_tables(base: dict, sets) -> set[str] | None:
     return None if "*" in tables else tables
 
 
+def changed_paths(sets) -> list[tuple[str, ...]]:
+    """The key paths (``*``: any key) that the (path, value) pairs ``sets`` set, as
+    apply_overrides reads them from "PATH=VALUE"."""
+    return [tuple(f"{p}=".split("=", 1)[0].strip().split(".")) for p, _ in sets]
+
+
 def _failed(status: str, exc: BaseException) -> dict:
     return {"status": status, "error": type(exc).__name__, "message": str(exc),
             "summary": {}, "arrays": {}, "names": {}}
@@ -161,7 +167,7 @@ def evaluate_variant(base: dict, sets, what: Evaluate,
             changed = changed_tables(base, sets)
             if (context is not None and context.base is base and changed is not None
                     and context.deck is not None and context.gearbox is not None):
-                deck = parse_variant(raw, context.deck, changed)
+                deck = parse_variant(raw, context.deck, changed, changed_paths(sets))
                 gb = to_gearbox(deck, (context.deck, context.gearbox))
             else:
                 gb = to_gearbox(parse_deck(raw, changed))
