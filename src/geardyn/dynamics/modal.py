@@ -128,9 +128,16 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
         # 0.5 ms per call, so BLAS threads are left as the caller set them.
         K = system.K.toarray()
         if system.M.nnz == n:  # lumped (diagonal) mass: a standard symmetric problem
+            from scipy.linalg.lapack import dsyevd
+
             s = 1.0 / np.sqrt(system.M.diagonal())
-            w2, v = la.eigh(K * s[:, None] * s[None, :], driver="evd", overwrite_a=True,
-                            check_finite=False)  # a fresh array of finite values
+            # LAPACK's dsyevd, what la.eigh(driver="evd") calls, without its argument
+            # checks and workspace query (0.05 ms of 0.9 for the 126-DOF benchmark; the
+            # same numbers bit for bit)
+            w2, v, info = dsyevd(K * s[:, None] * s[None, :], compute_v=1, lower=1,
+                                 overwrite_a=1)
+            if info != 0:  # not converged: refused below with the non-finite results
+                w2 = np.full(n, np.nan)
             v *= s[:, None]
         else:
             w2, v = la.eigh(K, system.M.toarray(), driver="gvd")
