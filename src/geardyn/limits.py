@@ -177,7 +177,11 @@ def check_ranges(deck: Any, raw: dict | None = None,
     def walk(obj: Any, path: tuple, pats: list[tuple[str, ...]] | None) -> None:
         # pats: the remaining parts of the paths that reach obj, or None: check all below
         if isinstance(obj, BaseModel):
-            for name, r in _field_ranges(type(obj)):
+            fields = _field_ranges(type(obj))
+            if pats is not None and all(p[0] != "*" for p in pats):
+                heads = {p[0] for p in pats}
+                fields = [(n, r) for n, r in fields if n in heads]  # in field order
+            for name, r in fields:
                 if only is not None and not path and name not in only:
                     continue
                 sub = _below(pats, name)

@@ -125,6 +125,8 @@ def to_si(value: object, unit: str) -> float:
     unit of the right dimension: ``"90"`` where an angle is expected is refused (a plain
     number without quotes is SI).
     """
+    if type(value) is float and value - value == 0.0:  # the usual case: a finite SI float
+        return value
     if isinstance(value, bool):
         raise ValueError(f"expected a quantity in {unit}, got a boolean")
     if isinstance(value, int):

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..conventions import NDOF_NODE
 from ..fe.elements import Output, OutputKey
 from ..fe.system import System
 from .excitation import MeshExcitation
@@ -79,25 +80,30 @@ def standard_outputs(system: System, dofs: tuple[str, ...] = ()) -> OutputSet:
     without couplings has the outputs it always had)."""
     out = OutputSet()
     n = system.n_dof
-    outs = system.outputs()
-    for o in outs:
-        if o.key.kind in ("dte", "loa"):
-            out.add_output(o, n)
-    for o in outs:
-        if o.key.kind == "bearing" and o.key.component in FORCE_COMPONENTS:
-            out.add_output(o, n)
+    # one pass, each kind in element order: DTE and line of action, bearing forces,
+    # mesh forces, coupling loads
+    groups: tuple[list, list, list, list] = ([], [], [], [])
+    for o in system.outputs():
+        kind = o.key.kind
+        if kind == "dte" or kind == "loa":
+            groups[0].append(o)
+        elif kind == "bearing":
+            if o.key.component in FORCE_COMPONENTS:
+                groups[1].append(o)
+        elif kind == "mesh_force":
+            groups[2].append(o)
+        elif kind == "coupling" and o.key.component in COUPLING_COMPONENTS:
+            groups[3].append(o)
+    for o in (*groups[0], *groups[1]):
+        out.add_output(o, n)
     dm = system.dofmap
     for d in dofs:
         row = np.zeros(n)
         i = dm.index(d)
         row[i] = 1.0
-        out.add(OutputKey("dof", d), row, "rad" if dm.component_of_dof()[i] >= 3 else "m")
-    for o in outs:
-        if o.key.kind == "mesh_force":
-            out.add_output(o, n)
-    for o in outs:
-        if o.key.kind == "coupling" and o.key.component in COUPLING_COMPONENTS:
-            out.add_output(o, n)
+        out.add(OutputKey("dof", d), row, "rad" if i % NDOF_NODE >= 3 else "m")
+    for o in (*groups[2], *groups[3]):
+        out.add_output(o, n)
     return out
 
 

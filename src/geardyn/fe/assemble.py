@@ -219,6 +219,8 @@ def _hashable(v):
     """A hashable stand-in for an element constructor argument (arrays by shape, type
     and bytes; lists and tuples element-wise)."""
     t = type(v)
+    if t is float or t is int or t is str or v is None:
+        return v
     if t is np.ndarray:
         return (v.shape, v.dtype.str, v.tobytes())
     if t is list or t is tuple:
@@ -252,7 +254,7 @@ class ElementCache:
 
     def element(self, cls, *args):
         """``cls(*args)``, or the equal element made earlier."""
-        key = (cls, *(_hashable(a) for a in args))
+        key = (cls, *map(_hashable, args))
         el = self._elements.get(key)
         if el is None:
             el = self._elements[key] = cls(*args)

@@ -175,6 +175,11 @@ class GearGeometry:
 
     ``rack`` is the generating basic rack; ``tip_diameter`` (m) overrides the tip
     diameter d = 2 (r + h_a + x m_n) the rack gives (e.g. a topped or shortened tip).
+
+    The closed-form sizes (pitch, base, tip and root radii, modules, pitches) are worked
+    out on first use and kept on the instance (``functools.cached_property``: the
+    geometry is immutable, so they never go stale); a study's variants share the base's
+    gears and read them many times.
     """
 
     teeth: int
@@ -187,57 +192,57 @@ class GearGeometry:
     rack: BasicRack = field(default=ISO_RACK)
     tip_diameter: float | None = None
 
-    @property
+    @functools.cached_property
     def transverse_module(self) -> float:
         return self.normal_module / math.cos(self.helix_angle)
 
-    @property
+    @functools.cached_property
     def transverse_pressure_angle(self) -> float:
         return math.atan(math.tan(self.normal_pressure_angle) / math.cos(self.helix_angle))
 
-    @property
+    @functools.cached_property
     def pitch_radius(self) -> float:
         """Reference radius r = z m_t / 2."""
         return self.teeth * self.transverse_module / 2.0
 
-    @property
+    @functools.cached_property
     def base_radius(self) -> float:
         """Base radius r_b = r cos(alpha_t)."""
         return self.pitch_radius * math.cos(self.transverse_pressure_angle)
 
-    @property
+    @functools.cached_property
     def base_helix_angle(self) -> float:
         """sin(beta_b) = sin(beta) cos(alpha_n) (ISO 21771 eq 18)."""
         return math.asin(math.sin(self.helix_angle) * math.cos(self.normal_pressure_angle))
 
     # -- rack-derived sizes ---------------------------------------------------------
-    @property
+    @functools.cached_property
     def rack_module(self) -> float:
         """The module the rack coefficients multiply: m_n (normal rack) or m_t."""
         return self.normal_module if self.rack.plane == "normal" else self.transverse_module
 
-    @property
+    @functools.cached_property
     def addendum(self) -> float:
         """Addendum of the gear h_a = h_aP* m (without profile shift), m."""
         return self.rack.addendum * self.rack_module
 
-    @property
+    @functools.cached_property
     def dedendum(self) -> float:
         """Dedendum h_f = h_fP* m (without profile shift), m."""
         return self.rack.dedendum * self.rack_module
 
-    @property
+    @functools.cached_property
     def cutter_tip_radius(self) -> float:
         """Tip radius of the generating rack cutter rho_fP* m (= root fillet radius of the
         basic rack), m."""
         return self.rack.root_radius * self.rack_module
 
-    @property
+    @functools.cached_property
     def profile_shift_length(self) -> float:
         """x m_n (ISO 21771): the rack's datum line moves out by this much, m."""
         return self.profile_shift * self.normal_module
 
-    @property
+    @functools.cached_property
     def tip_radius(self) -> float:
         """r_a = r + h_aP* m + x m_n (ISO 21771 eq 32 without tip alteration) or the given
         tip diameter / 2."""
@@ -245,17 +250,17 @@ class GearGeometry:
             return self.tip_diameter / 2.0
         return self.pitch_radius + self.addendum + self.profile_shift_length
 
-    @property
+    @functools.cached_property
     def root_radius(self) -> float:
         """r_f = r - h_fP* m + x m_n (ISO 21771 eq 34): the circle the cutter tip sweeps."""
         return self.pitch_radius - self.dedendum + self.profile_shift_length
 
-    @property
+    @functools.cached_property
     def transverse_base_pitch(self) -> float:
         """p_bt = pi m_t cos(alpha_t) = 2 pi r_b / z (ISO 21771 eq 24)."""
         return math.pi * self.transverse_module * math.cos(self.transverse_pressure_angle)
 
-    @property
+    @functools.cached_property
     def normal_base_pitch(self) -> float:
         """p_bn = pi m_n cos(alpha_n)."""
         return math.pi * self.normal_module * math.cos(self.normal_pressure_angle)

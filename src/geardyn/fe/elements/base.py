@@ -19,18 +19,18 @@ elements of n DOFs each:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Protocol, overload, runtime_checkable
+from typing import NamedTuple, Protocol, overload, runtime_checkable
 
 import numpy as np
 
 
-@dataclass(frozen=True, order=True)
-class OutputKey:
+class OutputKey(NamedTuple):
     """What an output is: ``kind`` ('dte', 'loa', 'mesh_force', 'bearing', 'coupling', 'dof'),
     ``element`` (mesh, bearing, coupling or DOF name) and ``component`` ('x', 'y', 'z', 'theta_x',
     ... for bearings; '' otherwise). ``str()`` gives the stable text form used in files,
-    e.g. 'dte:m12', 'bearing:b6:x', 'dof:g1:theta_z'."""
+    e.g. 'dte:m12', 'bearing:b6:x', 'dof:g1:theta_z'. Immutable, hashable and ordered by
+    (kind, element, component); a named tuple, since a forced response makes dozens per
+    variant (a frozen dataclass takes twice as long to make)."""
 
     kind: str
     element: str
@@ -55,8 +55,7 @@ class OutputKey:
         return cls(kind, rest)
 
 
-@dataclass(frozen=True)
-class Output:
+class Output(NamedTuple):
     """A linear output y = row_k X + i w row_c X over the element's ``dofs`` (global
     indices): the spring part and, where the element has damping, the damper part (w the
     excitation's circular frequency). Unit: ``unit`` ('m', 'N', 'N m', 'rad')."""
