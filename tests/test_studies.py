@@ -171,6 +171,10 @@ BAD_SETS = [
     [("shafts.input.sections.1.outer_diameter", 1e9)],
     [("bearings.b1.scale", 2.0), ("bearings.*.kx", 1e25)],
     [("shafts.input.sections.0.length", DEEP)],
+    # a table a model-level field validator reads (Deck.loads): not through the table's
+    # annotation alone, which took a boolean for 1 N
+    [("loads.g1:y", True)],
+    [("loads.g1:y", "500 N")],
 ]
 
 

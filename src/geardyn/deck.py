@@ -952,7 +952,8 @@ def parse_variant(raw: dict, base: Deck, changed: Collection[str],
     result and the same first error (the checks keep their order)."""
     fields = Deck.model_fields
     deep = _too_deep(raw, changed) if paths is None else _too_deep_at(raw, paths)
-    if (not changed or any(k not in fields or k not in raw for k in changed)
+    if (not changed or any(k not in fields or k not in raw or k in _field_validated(Deck)
+                           for k in changed)
             or any(k not in fields for k in raw) or deep):
         return parse_deck(raw, changed)
     try:
@@ -972,6 +973,13 @@ def parse_variant(raw: dict, base: Deck, changed: Collection[str],
     except ValueError as exc:
         raise DeckError(exc.args[-1]) from None
     return deck
+
+
+def _field_validated(model: type[BaseModel]) -> set[str]:
+    """The fields of ``model`` that a ``@field_validator`` of the model converts or checks
+    (``Deck.loads``): a TypeAdapter of the field's annotation alone would skip it."""
+    return {f for dec in model.__pydantic_decorators__.field_validators.values()
+            for f in dec.info.fields}
 
 
 def _too_deep_at(raw: dict, paths: Collection[tuple[str, ...]]) -> bool:
