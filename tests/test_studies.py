@@ -149,6 +149,15 @@ def test_parse_variant_gives_the_same_deck_and_gearbox():
             assert fast == full and fast.model_fields_set == full.model_fields_set
             # the depth and range checks under the set paths only: the same deck
             assert parse_variant(raw, ctx.deck, changed, ev.changed_paths(v.sets)) == full
+            # and only what the variant does not share with the base through the schema
+            reused = parse_variant(raw, ctx.deck, changed, ev.changed_paths(v.sets),
+                                   study.base_si)
+            assert reused == full and reused.model_fields_set == full.model_fields_set
+            for k in full.model_fields:
+                a, b = getattr(reused, k), getattr(full, k)
+                for x, y in ((a[e], b[e]) for e in a) if isinstance(a, dict) else [(a, b)]:
+                    assert getattr(x, "model_fields_set", None) == \
+                        getattr(y, "model_fields_set", None)
             assert to_gearbox(fast, (ctx.deck, ctx.gearbox)) == to_gearbox(full)
 
 
@@ -168,13 +177,26 @@ BAD_SETS = [
     # the checks under the set paths only (geardyn.deck.parse_variant's paths): a
     # wildcard inside the path, a list index, two paths where the second is the bad one
     [("meshes.*.alpha", 2000.0)],
-    [("shafts.input.sections.1.outer_diameter", 1e9)],
+    [("shafts.input.sections.0.outer_diameter", 1e9)],
     [("bearings.b1.scale", 2.0), ("bearings.*.kx", 1e25)],
     [("shafts.input.sections.0.length", DEEP)],
     # a table a model-level field validator reads (Deck.loads): not through the table's
     # annotation alone, which took a boolean for 1 N
     [("loads.g1:y", True)],
     [("loads.g1:y", "500 N")],
+    # only what a variant does not share with the base through the schema
+    # (geardyn.deck._revalidate): a list inside an entry, a nested model, a table that is
+    # one model, a reference the model checks refuse, a valid variant of several tables
+    [("meshes.m34.ste.0.amplitude", -1.0)],
+    [("meshes.m34.ste.0.amplitude", "1.5 um"), ("meshes.m12.alpha", "10 deg")],
+    [("response.speed.count", 0)],
+    [("response.speed.stop", "1e5 rpm")],
+    [("operation.torque", -5.0)],
+    [("model.convention", "sideways")],
+    [("bearings.b1.shaft", "nowhere")],
+    [("gears.g1.position", "1 km")],
+    [("materials.steel.poisson_ratio", 0.6)],
+    [("shafts.input.sections.0.elements", 3), ("bearings.*.kx", "2e8 N/m")],
 ]
 
 
@@ -196,6 +218,35 @@ def test_validated_base_checks_variants_the_same(sets):
     keys = ("status", "error", "message", "summary")
     assert {k: fast[k] for k in keys} == {k: full[k] for k in keys} == \
         {k: shared[k] for k in keys}
+
+
+@pytest.mark.parametrize("sets", BAD_SETS)
+def test_revalidated_variant_is_the_schema_s_deck(sets):
+    """``parse_variant`` given the base's raw dict (the schema on what the variant does not
+    share with it, geardyn.deck._revalidate) gives the Deck of the whole schema, fields
+    set included, or the same DeckError."""
+    from geardyn.deck import DeckError, apply_overrides, load_raw, parse_deck, parse_variant
+
+    base = ev.normalise_base(load_raw(BENCH))
+    ctx = ev.TaskContext(base)
+    try:
+        raw = apply_overrides(base, [f"{p}={ev.toml_inline(x)}" for p, x in sets])
+    except DeckError:  # a --set that matches nothing: refused before any schema
+        return
+    changed = ev.changed_tables(base, sets)
+
+    def parse(fast: bool):
+        try:
+            if fast:
+                return parse_variant(raw, ctx.deck, changed, ev.changed_paths(sets), base)
+            return parse_deck(raw)
+        except DeckError as exc:
+            return str(exc)
+
+    fast, full = parse(True), parse(False)
+    assert fast == full
+    if not isinstance(full, str):
+        assert fast.model_fields_set == full.model_fields_set
 
 
 LHS = """

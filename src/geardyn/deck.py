@@ -933,7 +933,8 @@ def _table_adapter(name: str):
 
 
 def parse_variant(raw: dict, base: Deck, changed: Collection[str],
-                  paths: Collection[tuple[str, ...]] | None = None) -> Deck:
+                  paths: Collection[tuple[str, ...]] | None = None,
+                  base_raw: dict | None = None) -> Deck:
     """``parse_deck(raw, changed)`` for a deck dict that differs from the accepted deck
     ``base`` (``raw`` made from its dump) in the top-level tables ``changed`` only.
 
@@ -949,7 +950,12 @@ def parse_variant(raw: dict, base: Deck, changed: Collection[str],
     paths. Every other value is the base's own raw value, and a validated field depends
     on its own raw value alone (the models are frozen, their field validators convert
     one value and the model validators only check), so it passed with the base. Same
-    result and the same first error (the checks keep their order)."""
+    result and the same first error (the checks keep their order).
+
+    ``base_raw``: the dict ``base`` was parsed from, of which ``raw`` is a copy-on-write
+    copy (``apply_overrides``): then the schema validates only what ``raw`` does not share
+    with it, entry by entry and field by field (``_revalidate``), and takes the base's
+    models for the rest."""
     fields = Deck.model_fields
     deep = _too_deep(raw, changed) if paths is None else _too_deep_at(raw, paths)
     if (not changed or any(k not in fields or k not in raw or k in _field_validated(Deck)
@@ -959,7 +965,10 @@ def parse_variant(raw: dict, base: Deck, changed: Collection[str],
     try:
         values = {k: getattr(base, k) for k in fields}
         for k in changed:
-            values[k] = _table_adapter(k).validate_python(raw[k])
+            if base_raw is not None and k in base_raw:
+                values[k] = _revalidate_table(k, getattr(base, k), base_raw[k], raw[k])
+            else:
+                values[k] = _table_adapter(k).validate_python(raw[k])
         deck = Deck.model_construct(_fields_set=set(base.model_fields_set), **values)
         for dec in Deck.__pydantic_decorators__.model_validators.values():
             if dec.info.mode == "after":
@@ -973,6 +982,97 @@ def parse_variant(raw: dict, base: Deck, changed: Collection[str],
     except ValueError as exc:
         raise DeckError(exc.args[-1]) from None
     return deck
+
+
+_FIELD_ADAPTERS: dict = {}  # (model class, field) -> TypeAdapter of the field (schema only)
+
+
+def _field_adapter(model: type[BaseModel], name: str):
+    """The pydantic TypeAdapter of field ``name`` of deck model ``model``, with the model's
+    config (finite numbers): a pure function of the schema, built on first use."""
+    ta = _FIELD_ADAPTERS.get((model, name))
+    if ta is None:
+        from pydantic import ConfigDict, TypeAdapter
+
+        info = model.model_fields[name]
+        form: Any = Annotated[info.annotation, info]
+        if isinstance(info.annotation, type) and issubclass(info.annotation, BaseModel):
+            ta = TypeAdapter(form)  # a model field: the model has its own config
+        else:
+            ta = TypeAdapter(form, config=ConfigDict(
+                allow_inf_nan=model.model_config.get("allow_inf_nan", True)))
+        _FIELD_ADAPTERS[(model, name)] = ta
+    return ta
+
+
+def _revalidate_table(name: str, base: Any, base_raw: Any, raw: Any) -> Any:
+    """The validated top-level table ``name`` of ``raw``, a copy-on-write copy of the raw
+    table ``base_raw`` that validated to ``base``: a table of entries (``bearings``) keeps
+    the base's entry models where ``raw`` shares the entry's dict, and revalidates the
+    others field by field (``_revalidate``); any other table is validated whole."""
+    if raw is base_raw:
+        return base
+    ann = Deck.model_fields[name].annotation
+    entry = typing.get_args(ann)[1] if typing.get_origin(ann) is dict else None
+    if (isinstance(entry, type) and issubclass(entry, BaseModel) and isinstance(raw, dict)
+            and isinstance(base_raw, dict) and isinstance(base, dict)
+            and raw.keys() == base_raw.keys() == base.keys()):
+        return {k: _revalidate(entry, base[k], base_raw[k], v) for k, v in raw.items()}
+    if isinstance(base, BaseModel) and isinstance(raw, dict) and isinstance(base_raw, dict):
+        return _revalidate(type(base), base, base_raw, raw)
+    return _table_adapter(name).validate_python(raw)
+
+
+def _revalidate(model: type[BaseModel], base: BaseModel, base_raw: Any, raw: Any
+                ) -> BaseModel:
+    """``model.model_validate(raw)`` for a copy-on-write copy ``raw`` of the dict
+    ``base_raw`` that validated to ``base``: a field whose raw value is the very object of
+    ``base_raw`` keeps the base's value (a field's value depends on its own raw value
+    alone: frozen models, one-value field validators, model validators that only check),
+    a nested model whose dict was copied is revalidated the same way, any other field
+    through its own TypeAdapter; then the model's checks. Raises what validation raises
+    (the caller falls back to the whole schema, for its message)."""
+    if raw is base_raw:
+        return base
+    fields, checks, own = _schema_parts(model)
+    if (type(raw) is not dict or type(base_raw) is not dict or checks is None
+            or not raw.keys() >= base_raw.keys() or not fields.issuperset(raw)):
+        return model.model_validate(raw)  # new or removed keys, other model validators
+    update = {}
+    for name, v in raw.items():
+        bv = base_raw.get(name, _MISSING)
+        if v is bv:
+            continue
+        if name in own:
+            return model.model_validate(raw)
+        old = getattr(base, name)
+        if isinstance(old, BaseModel) and type(v) is dict and type(bv) is dict:
+            update[name] = _revalidate(type(old), old, bv, v)
+        else:
+            update[name] = _field_adapter(model, name).validate_python(v)
+    out = base.model_copy(update=update)  # fields set: the base's and the updated
+    for check in checks:
+        check(out)
+    return out
+
+
+_SCHEMA_PARTS: dict = {}
+
+
+def _schema_parts(model: type[BaseModel]) -> tuple[frozenset, list | None, set[str]]:
+    """(field names, the model's "after" validators or None when it has others, the fields
+    a @field_validator reads) of a deck model: a pure function of the schema."""
+    parts = _SCHEMA_PARTS.get(model)
+    if parts is None:
+        decs = list(model.__pydantic_decorators__.model_validators.values())
+        checks = ([d.func for d in decs] if all(d.info.mode == "after" for d in decs)
+                  else None)
+        parts = _SCHEMA_PARTS[model] = (frozenset(model.model_fields), checks,
+                                        _field_validated(model))
+    return parts
+
+
+_MISSING = object()
 
 
 def _field_validated(model: type[BaseModel]) -> set[str]:

@@ -167,7 +167,7 @@ def evaluate_variant(base: dict, sets, what: Evaluate,
             changed = changed_tables(base, sets)
             if (context is not None and context.base is base and changed is not None
                     and context.deck is not None and context.gearbox is not None):
-                deck = parse_variant(raw, context.deck, changed, changed_paths(sets))
+                deck = parse_variant(raw, context.deck, changed, changed_paths(sets), base)
                 gb = to_gearbox(deck, (context.deck, context.gearbox))
             else:
                 gb = to_gearbox(parse_deck(raw, changed))
