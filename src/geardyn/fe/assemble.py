@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -20,8 +21,10 @@ import scipy.sparse as sp
 from ..conventions import COMPONENTS, NDOF_NODE
 
 
-@dataclass(frozen=True)
-class Node:
+class Node(NamedTuple):
+    """A global node: its shaft, its 1-based index along the shaft and its global position
+    (m). Immutable (a named tuple: a build makes one per node)."""
+
     shaft: str
     index: int  # 1-based along the shaft
     xyz: tuple[float, float, float]  # global position, m
@@ -155,20 +158,32 @@ class Assembler:
         self._dofs.append(np.asarray(dofs))
         self._vals.append(np.asarray(blocks, dtype=float).ravel())
 
-    def tocsr(self, patterns: dict[tuple, Pattern] | None = None) -> sp.csr_matrix:
+    def tocsr(self, patterns: dict[tuple, Pattern] | None = None,
+              matrices: dict[tuple, tuple[np.ndarray, sp.csr_matrix]] | None = None
+              ) -> sp.csr_matrix:
         """The summed CSR matrix. ``patterns``: a dict of ``Pattern`` by topology (the
         DOF arrays of the blocks, in order) to take the pattern from and add it to
-        (``ElementCache.patterns``), or None."""
+        (``ElementCache.patterns``), or None. ``matrices``: the last matrix made of each
+        topology with its entries (``ElementCache.matrices``): entries equal to those, bit
+        for bit, give that very matrix (a study's mass matrix, the same in every
+        variant); assembled matrices are never modified."""
         if not self._dofs:
             return sp.csr_matrix((self.n, self.n))
         vals = np.concatenate(self._vals)
         if patterns is None:
             return self._pattern().csr(vals, self.n)
         key = (self.n, *((d.shape, d.tobytes()) for d in self._dofs))
+        if matrices is not None and key in matrices:
+            last, matrix = matrices[key]
+            if np.array_equal(last, vals):  # (a NaN never equals: assembled afresh)
+                return matrix
         pattern = patterns.get(key)
         if pattern is None:
             pattern = patterns[key] = self._pattern()
-        return pattern.csr(vals, self.n)
+        out = pattern.csr(vals, self.n)
+        if matrices is not None:
+            matrices[key] = (vals, out)
+        return out
 
     def _pattern(self) -> Pattern:
         at = [scatter_indices(d) for d in self._dofs]
@@ -209,8 +224,11 @@ def assemble(elements, n_dof: int, which: str = "KMCG",
             used[key] = True
 
     def done(key: str) -> sp.csr_matrix | None:
-        return (acc[key].tocsr(cache.patterns if cache is not None else None)
-                if used[key] else None)
+        if not used[key]:
+            return None
+        if cache is None:
+            return acc[key].tocsr()
+        return acc[key].tocsr(cache.patterns, cache.matrices)
 
     return Matrices(done("K"), done("M"), done("C"), done("G"))
 
@@ -223,7 +241,13 @@ def _hashable(v):
         return v
     if t is np.ndarray:
         return (v.shape, v.dtype.str, v.tobytes())
-    if t is list or t is tuple:
+    if t is tuple:
+        try:
+            hash(v)  # a tuple of numbers (a bearing's six stiffnesses): itself
+            return v
+        except TypeError:
+            return (t, *map(_hashable, v))
+    if t is list:
         return (t, *map(_hashable, v))
     return v
 
@@ -234,11 +258,13 @@ class ElementCache:
 
     Key: an element's class and every argument of its constructor. An element is a pure
     function of them and never changes after construction, so equal arguments give an
-    equal element, matrices included (arrays compare by shape, type and bytes). Only
-    elements are shared: every build assembles all of them afresh, in its own order, so
-    its K, M and C are bit for bit those of a build without the cache (summing a shared
-    part first would change the last bits, which this ill-conditioned problem amplifies
-    to 1e-11 in the benchmark's bearing forces).
+    equal element, matrices included (arrays compare by shape, type and bytes). Every
+    build gathers the entries of all its elements afresh, in its own order, so its K, M
+    and C are bit for bit those of a build without the cache (summing a shared part
+    first would change the last bits, which this ill-conditioned problem amplifies to
+    1e-11 in the benchmark's bearing forces); when those entries equal, bit for bit, the
+    last ones of the same topology (a study's mass matrix), the build gets that same
+    matrix object, which nothing modifies.
 
     Lifetime: its owner's. ``geardyn.studies.evaluate.evaluate_batch`` makes one per
     task (at most 32 variants) and drops it afterwards: nothing outlives the task. Not
@@ -248,6 +274,7 @@ class ElementCache:
     def __init__(self) -> None:
         self._elements: dict = {}
         self.patterns: dict = {}  # CSR patterns by topology (``Assembler.tocsr``)
+        self.matrices: dict = {}  # the last matrix of each topology, with its entries
         self.rigid_modes: dict = {}  # rigid-body mode counts by topology
         self.shaft_nodes: dict = {}  # node coordinates of a shaft by its sections and parts
         self.hits = 0  # elements taken from the cache (for tests and profiles)

@@ -164,14 +164,15 @@ def _shaft_nodes(gb: Gearbox, shaft_name: str, cache: ElementCache | None = None
     return nodes, placed
 
 
-def _section_at(gb: Gearbox, shaft_name: str, z_mid: float):
+def _element_sections(gb: Gearbox, shaft_name: str, zs: np.ndarray) -> list[BeamSection]:
+    """The beam section of each element between the nodes ``zs`` of a shaft: that of the
+    deck section holding the element's midpoint (the first whose end is at or beyond
+    it; the last beyond the shaft's end), equal sections as one object."""
     shaft = gb.shafts[shaft_name]
-    start = 0.0
-    for sec in shaft.sections:
-        if z_mid <= start + sec.length:
-            return sec
-        start += sec.length
-    return shaft.sections[-1]
+    ends = np.cumsum([sec.length for sec in shaft.sections])  # summed in order
+    beams = [_beam_section(gb, shaft_name, sec) for sec in shaft.sections]
+    at = np.searchsorted(ends, 0.5 * (zs[:-1] + zs[1:]), side="left")
+    return _unique([beams[min(int(i), len(beams) - 1)] for i in at])
 
 
 def _beam_section(gb: Gearbox, shaft_name: str, sec) -> BeamSection:
@@ -292,11 +293,9 @@ def build_system(gb: Gearbox, cache: ElementCache | None = None) -> System:
     elements: list[Element] = []
     for name in gb.shafts:
         zs, ids = per_shaft[name]
-        sections = [_beam_section(gb, name, _section_at(gb, name, 0.5 * (a + b)))
-                    for a, b in zip(zs[:-1], zs[1:], strict=True)]
         elements.append(make(ShaftElements, name, np.asarray(ids), np.diff(zs),
-                             _unique(sections), gb.options.mass, conv.beam_tilt_sign,
-                             spin(name)))
+                             _element_sections(gb, name, zs), gb.options.mass,
+                             conv.beam_tilt_sign, spin(name)))
     for g in gb.gears.values():
         mat = gb.materials[g.material]
         hub = g.geometry.root_radius if g.integral else g.bore_radius  # integral: the rim
