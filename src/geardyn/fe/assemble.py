@@ -26,7 +26,7 @@ class Node(NamedTuple):
     (m). Immutable (a named tuple: a build makes one per node)."""
 
     shaft: str
-    index: int  # 1-based along the shaft
+    index: int  # type: ignore[assignment]  # 1-based along the shaft (shadows tuple.index)
     xyz: tuple[float, float, float]  # global position, m
 
 
