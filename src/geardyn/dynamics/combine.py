@@ -58,7 +58,7 @@ def draca2006_parts(Y: np.ndarray) -> np.ndarray:
     total = Y[:, 0].copy() if Y.shape[1] else np.zeros((Y.shape[0], Y.shape[2]), Y.dtype)
     for k in range(1, Y.shape[1]):
         total += Y[:, k]
-    return np.abs(total) ** 2
+    return total.real**2 + total.imag**2  # |z|^2 without hypot's square root
 
 
 def time_peak(Y: np.ndarray, n: np.ndarray, per_period: int = 16, newton: int = 6,

@@ -55,14 +55,13 @@ class DiagonalLink(ElementBase):
         return self._block(self.c)
 
     def outputs(self) -> list[Output]:
-        out = []
         sign = np.array([1.0]) if self.b is None else np.array([1.0, -1.0])
-        for i, comp in enumerate(COMPONENTS):
-            dofs = self._dofs[0][i::NDOF_NODE]
-            row_c = None if self.c is None else self.c[i, i] * sign
-            out.append(Output(OutputKey(self.kind, self.label, comp), dofs,
-                              self.k[i, i] * sign, FORCE_UNITS[i], row_c))
-        return out
+        dofs = self._dofs[0].reshape(-1, NDOF_NODE).T  # (component, node)
+        rows_k = np.diagonal(self.k)[:, None] * sign[None, :]
+        rows_c = None if self.c is None else np.diagonal(self.c)[:, None] * sign[None, :]
+        return [Output(OutputKey(self.kind, self.label, comp), dofs[i], rows_k[i],
+                       FORCE_UNITS[i], None if rows_c is None else rows_c[i])
+                for i, comp in enumerate(COMPONENTS)]
 
 
 def diagonal(values: tuple[float, ...] | None) -> np.ndarray | None:
