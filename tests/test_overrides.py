@@ -3,6 +3,8 @@
 import copy
 from pathlib import Path
 
+import pytest
+
 from geardyn.deck import apply_overrides, load_raw
 
 EX = Path(__file__).resolve().parents[1] / "examples" / "draca2006"
@@ -43,3 +45,26 @@ def test_set_creates_a_table_the_schema_has_but_not_a_missing_entry():
         apply_overrides(raw, ["bearings.b77.scale=2"])
     with pytest.raises(DeckError, match="no 'ltcaa' in the deck"):
         apply_overrides(raw, ["meshes.m12.ltcaa.slices=2"])
+
+
+@pytest.mark.parametrize("value", [1.5, -0.0, 3, True, "72 deg", 0.1 + 0.2, 1e-300,
+                                   [1.0, 2], (3.0, "x"), {"a": 1.0, 2: [0.5]},
+                                   float("inf")])
+def test_apply_values_is_the_set_text_read_back(value):
+    """``apply_values`` (a study variant's values as read) gives the deck dict that the
+    ``--set`` text of the same value gives (geardyn.studies.evaluate.toml_inline, read
+    back by apply_overrides): floats by repr round-trip exactly, tuples read as lists."""
+    import numpy as np
+
+    from geardyn.deck import apply_overrides, apply_values
+    from geardyn.studies.evaluate import toml_inline
+
+    raw = {"bearings": {"b1": {"scale": 1.0}, "b2": {"scale": 2.0}}}
+    for path in ("bearings.b1.scale", "bearings.*.scale"):
+        a = apply_values(raw, [(path, value)])
+        b = apply_overrides(raw, [f"{path}={toml_inline(value)}"])
+        assert repr(a) == repr(b)
+    assert raw == {"bearings": {"b1": {"scale": 1.0}, "b2": {"scale": 2.0}}}  # untouched
+    if isinstance(value, float):  # numpy's floats as Python floats, as the text gives
+        assert repr(apply_values(raw, [("bearings.b1.scale", np.float64(value))])) == \
+            repr(apply_values(raw, [("bearings.b1.scale", value)]))

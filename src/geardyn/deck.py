@@ -15,7 +15,7 @@ import math
 import re
 import tomllib
 import typing
-from collections.abc import Collection, Mapping
+from collections.abc import Collection, Iterable, Mapping
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -639,6 +639,34 @@ def apply_overrides(raw: dict, sets: list[str]) -> dict:
         if n == 0:
             raise DeckError(f"--set {shorten(path)}: matches nothing in the deck")
     return out
+
+
+def apply_values(raw: dict, sets: Iterable[tuple[str, Any]]) -> dict:
+    """``apply_overrides`` of (PATH, value) pairs whose values are already read: a number,
+    string or boolean, or a list or table of them (tuples are taken as lists, table keys
+    as strings, as TOML reads them). What a study variant sets, without writing each
+    value as TOML and reading it back (the same deck: floats round-trip exactly)."""
+    out = dict(raw)
+    for path, value in sets:
+        value = _as_toml(value)
+        if nesting_depth(value, MAX_DEPTH) > MAX_DEPTH:
+            raise DeckError(f"--set value of {shorten(path)}: lists or tables nested more "
+                            f"than {MAX_DEPTH} deep")
+        if _set_path(out, path.strip().split("."), value, path) == 0:
+            raise DeckError(f"--set {shorten(path)}: matches nothing in the deck")
+    return out
+
+
+def _as_toml(v: Any) -> Any:
+    """``v`` as TOML reads a value: tuples as lists, table keys as strings, floats (numpy's
+    too) as floats."""
+    if isinstance(v, float):
+        return float(v)
+    if isinstance(v, list | tuple):
+        return [_as_toml(x) for x in v]
+    if isinstance(v, dict):
+        return {str(k): _as_toml(x) for k, x in v.items()}
+    return v
 
 
 def _set_path(node: Any, keys: list[str], value: Any, path: str, at: tuple = ()) -> int:

@@ -151,7 +151,7 @@ def evaluate_variant(base: dict, sets, what: Evaluate,
     "message", "summary": {key: float}, "arrays": {name: ndarray}, "names": {"mesh",
     "bearing", "dof": [...]}}. Never raises for a bad variant.
     """
-    from ..deck import DeckError, apply_overrides, parse_deck, parse_variant, to_gearbox
+    from ..deck import DeckError, apply_values, parse_deck, parse_variant, to_gearbox
     from ..dynamics.forced import ResponseError, forced_response
     from ..dynamics.modal import ModalError, solve_modes
     from ..fe.system import build_system
@@ -161,7 +161,7 @@ def evaluate_variant(base: dict, sets, what: Evaluate,
     if context is None:
         context = getattr(base, "context", None)
     try:
-        raw = apply_overrides(base, [f"{p}={toml_inline(v)}" for p, v in sets])
+        raw = apply_values(base, sets)
         with warnings.catch_warnings():  # usual-range warnings: not once per variant
             warnings.simplefilter("ignore", UserWarning)
             changed = changed_tables(base, sets)
