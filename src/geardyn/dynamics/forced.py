@@ -7,6 +7,7 @@ keeps per-order complex amplitudes and combines them on request.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -96,20 +97,30 @@ class ForcedResponse:
         if how != "draca2006":
             return np.stack([self.combined(g, how) for g in groups], axis=1)
         parts = cmb.draca2006_parts(self.Y)
-        col = {name: i for i, name in reversed(list(enumerate(self.outputs)))}  # first
         width = max(len(g) for g in groups)
         if width > 2:  # the general case, one group at a time
+            col = {name: i for i, name in reversed(list(enumerate(self.outputs)))}  # first
             return np.stack([np.sqrt(parts[:, [col[n] for n in g]].sum(axis=1))
                              for g in groups], axis=1)
         # groups of one or two columns (a scalar, or x and y): every group at once, a
         # single column plus zero (exact) or the sum of the two, as the per-group sum
-        idx = np.array([[col[n] for n in g] + [parts.shape[1]] * (width - len(g))
-                        for g in groups])
+        idx = _group_columns(tuple(self.outputs), tuple(map(tuple, groups)), width)
         padded = np.concatenate([parts, np.zeros((parts.shape[0], 1))], axis=1)
         total = padded[:, idx[:, 0]]
         if width == 2:
             total = total + padded[:, idx[:, 1]]
         return np.sqrt(total)
+
+
+@functools.lru_cache(maxsize=64)
+def _group_columns(outputs: tuple[str, ...], groups: tuple[tuple[str, ...], ...],
+                   width: int) -> np.ndarray:
+    """(group, width) column of each group's outputs (the first output of a name), padded
+    with the column after the last: a pure function of the names (read-only)."""
+    col = {name: i for i, name in reversed(list(enumerate(outputs)))}
+    idx = np.array([[col[n] for n in g] + [len(outputs)] * (width - len(g)) for g in groups])
+    idx.flags.writeable = False
+    return idx
 
 
 def _outputs(system: System, dofs) -> OutputSet:

@@ -6,9 +6,12 @@ studies (summary.csv) all call these, so their numbers are the same by construct
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from ..fe.elements import OutputKey
 
 
 @dataclass(frozen=True)
@@ -35,26 +38,41 @@ class Curves:
     coupling_radial: np.ndarray | None = None
 
 
-def combined_curves(fr, combine: str) -> Curves:
-    """The combined curves of a ``ForcedResponse`` (``combine``: "peak", "orders" or
-    "draca2006"); the radial bearing force combines x and y as one vector."""
-    meshes, bearings, dofs = fr.elements("mesh_force"), fr.elements("bearing"), fr.elements("dof")
-    couplings = fr.elements("coupling")
+@functools.lru_cache(maxsize=64)
+def _curve_groups(keys: tuple[OutputKey, ...]) -> tuple[tuple[list[str], ...],
+                                                        list[list[str]], list[int]]:
+    """For a forced response's output keys: the meshes, bearings, DOFs and couplings with
+    outputs (in order), the output names of every curve (one name, or the x and y of a
+    radial force) and where each kind's curves end. A pure function of the keys (the same
+    for every variant of a study)."""
+
+    def elements(kind: str) -> list[str]:
+        return list(dict.fromkeys(k.element for k in keys if k.kind == kind))
+
+    meshes, bearings, dofs = elements("mesh_force"), elements("bearing"), elements("dof")
+    couplings = elements("coupling")
     tables = [[[f"dte:{m}"] for m in meshes], [[f"loa:{m}"] for m in meshes],
               [[f"mesh_force:{m}"] for m in meshes],
               [[f"bearing:{b}:x", f"bearing:{b}:y"] for b in bearings],
               [[f"bearing:{b}:z"] for b in bearings], [[f"dof:{d}"] for d in dofs],
               [[f"coupling:{c}:theta_z"] for c in couplings],
               [[f"coupling:{c}:x", f"coupling:{c}:y"] for c in couplings]]
+    ends = np.cumsum([0] + [len(t) for t in tables]).tolist()
+    return (meshes, bearings, dofs, couplings), [g for t in tables for g in t], ends
+
+
+def combined_curves(fr, combine: str) -> Curves:
+    """The combined curves of a ``ForcedResponse`` (``combine``: "peak", "orders" or
+    "draca2006"); the radial bearing force combines x and y as one vector."""
+    (meshes, bearings, dofs, couplings), groups, ends = _curve_groups(tuple(fr.keys))
     # one call for every curve: the excitation sum of "draca2006" is then taken once
-    groups = [g for t in tables for g in t]
     every = fr.combined_groups(groups, combine) if groups else np.zeros((len(fr.rpm), 0))
-    ends = np.cumsum([0] + [len(t) for t in tables])
     dte, loa, force, radial, axial, dof, torque, c_radial = (
         np.ascontiguousarray(every[:, a:b]) for a, b in zip(ends[:-1], ends[1:], strict=True))
-    return Curves(np.asarray(fr.rpm, dtype=float), combine, meshes, bearings, dofs, dte, loa,
-                  force, radial, axial, dof if dofs else None, couplings,
-                  torque if couplings else None, c_radial if couplings else None)
+    return Curves(np.asarray(fr.rpm, dtype=float), combine, list(meshes), list(bearings),
+                  list(dofs), dte, loa, force, radial, axial, dof if dofs else None,
+                  list(couplings), torque if couplings else None,
+                  c_radial if couplings else None)
 
 
 def peak_summary(rpm: np.ndarray, meshes: list[str], bearings: list[str], dte: np.ndarray,
