@@ -50,3 +50,35 @@ def test_fifty_thousand_dof_model_lowest_30_modes():
     assert modes.rigid.sum() == 1
     assert np.all(np.diff(modes.frequencies_hz) >= 0)
     _check_eigenpairs(system, modes, 1e-6)
+
+
+def test_factored_modes_are_dsyevd_s():
+    """The dense lumped-mass solution in factored form (dsytrd, dstevd, the reflectors
+    applied on demand: geardyn.dynamics.modal.Tridiagonal) gives LAPACK dsyevd's
+    eigenvalues and mass-normalised shapes bit for bit (the same blocked reduction,
+    divide and conquer and back-transformation), and its projection Phi^T R without
+    forming Phi agrees with the formed shapes to round-off (1e-13 of the largest entry;
+    observed ~1e-15)."""
+    import scipy.linalg as la
+
+    from geardyn.deck import load_gearbox
+
+    gb = load_gearbox(Path(__file__).parent.parent / "examples/draca2006/benchmark.toml")
+    system = build_system(gb)
+    modes = solve_modes(system)
+    assert modes._shapes is None  # factored until the shapes are asked for
+    s = 1.0 / np.sqrt(system.M.diagonal())
+    w2, v = la.eigh(system.K.toarray() * s[:, None] * s[None, :], driver="evd")
+    assert np.array_equal(modes.omega2, w2)
+    R = np.random.default_rng(3).standard_normal((system.n_dof, 7))
+    P = modes.project(R)
+    assert np.array_equal(modes.shapes, v * s[:, None])
+    ref = modes.shapes.T @ R
+    assert np.abs(P - ref).max() <= 1e-13 * np.abs(ref).max()
+    # the first 10 of them: the reflectors applied to 10 columns (BLAS blocks them
+    # otherwise than 126: round-off, not bit for bit)
+    first = solve_modes(system).first(10)
+    assert first.count == 10
+    assert np.abs(first.shapes - modes.shapes[:, :10]).max() <= \
+        1e-13 * np.abs(modes.shapes).max()
+    assert np.abs(first.project(R) - ref[:10]).max() <= 1e-13 * np.abs(ref).max()

@@ -161,9 +161,8 @@ def forced_response(gb: Gearbox, system: System, modes: Modes | None = None,
     if modes is None:
         modes = solve_modes(system, count=None if solver == "direct" else n_modes)
     basis = modes  # the direct solve's damping matrix uses every mode at hand
-    if n_modes is not None and n_modes < modes.shapes.shape[1]:
-        modes = Modes(system, modes.omega2[:n_modes], modes.shapes[:, :n_modes],
-                      modes.rigid[:n_modes])
+    if n_modes is not None and n_modes < modes.count:
+        modes = modes.first(n_modes)
     try:
         c = modal_damping_coefficients(modes, r.damping if r else None,
                                        r.rayleigh if r else None)
@@ -188,7 +187,7 @@ def forced_response(gb: Gearbox, system: System, modes: Modes | None = None,
             # modal damping implies C = M Phi diag(c) Phi^T M over the whole basis: the
             # ``modes`` truncation belongs to the modal sum, not to the physics (large
             # sparse models: the modes computed; use Rayleigh damping for a sparse C)
-            if basis.shapes.shape[1] < system.n_dof <= DENSE_LIMIT:
+            if basis.count < system.n_dof <= DENSE_LIMIT:
                 basis = solve_modes(system)
             try:
                 cb = modal_damping_coefficients(basis, r.damping if r else None)
@@ -207,5 +206,5 @@ def forced_response(gb: Gearbox, system: System, modes: Modes | None = None,
     for k, ex in enumerate(exc):
         j = names.index(f"mesh_force:{ex.mesh}")
         Y[:, k, j] -= system.meshes[ex.mesh].stiffness * ex.amplitude
-    return ForcedResponse(speeds, exc, names, Y, modes, modes.shapes.shape[1], list(outs.keys),
+    return ForcedResponse(speeds, exc, names, Y, modes, modes.count, list(outs.keys),
                           list(outs.units))

@@ -129,15 +129,18 @@ def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
     Modal summation (thesis eq 3.7.19) with all modes of ``modes``; L (n_out, n_dof),
     F (n_dof, n_exc) complex, omega (n_freq, n_exc) rad/s.
     """
-    phi = modes.shapes
     w2 = np.where(modes.rigid, 0.0, modes.omega2)
-    G = phi.T @ F  # (s, e)
+    # the modal loads Phi^T F (s, e) and the outputs' modal rows L Phi (o, s) in one
+    # projection (Modes.project: without forming Phi where the modes are factored)
+    n_e = F.shape[1]
+    P = modes.project(np.hstack([F.real, F.imag, L.T]))
+    G = P[:, :n_e] + 1j * P[:, n_e:2 * n_e]
+    LP = P[:, 2 * n_e:].T
     # Modes the loads do not excite at all (|phi_s^T F| below 1e-12 of the largest, e.g.
     # the axial modes of a shaft no mesh touches) add nothing: leave them out of the sum.
     g = np.abs(G).max(axis=1)
     keep = g > 1e-12 * g.max() if g.size and g.max() > 0 else np.ones(g.size, bool)
-    phi, w2, c, G = phi[:, keep], w2[keep], c[keep], G[keep]
-    LP = L @ phi  # (o, s)
+    w2, c, G, LP = w2[keep], c[keep], G[keep], LP[:, keep]
     if omega.shape[1] > 1 and np.all(omega == omega[:, :1]):
         # every load at the same frequency (an FRF): one batched matrix product per frequency
         om = omega[:, :1]

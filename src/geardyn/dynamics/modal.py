@@ -28,14 +28,88 @@ class ModalError(ValueError):
     """The eigenproblem cannot be solved as posed (e.g. an under-constrained model)."""
 
 
-@dataclass
-class Modes:
-    """Modes of a System: ``omega2`` (rad^2/s^2), mass-normalised ``shapes`` (n_dof x n)."""
+@dataclass(frozen=True)
+class Tridiagonal:
+    """The dense eigensolution of S K S (S = M^-1/2, a lumped mass) in factored form:
+    S K S = Q Z diag(w^2) Z^T Q^T, with Q the Householder reflectors of LAPACK's dsytrd
+    (``reflectors``, ``tau``: below the subdiagonal, lower storage) and Z the eigenvectors
+    of the tridiagonal matrix (dstevd): the mass-normalised mode shapes are S Q Z.
 
-    system: System
-    omega2: np.ndarray
-    shapes: np.ndarray
-    rigid: np.ndarray  # bool per mode
+    ``project(R)`` gives Phi^T R without forming Phi (Z^T Q^T S R: the reflectors applied
+    to R's few columns instead of Z's n), what a forced response needs (the modal forces
+    and the outputs' modal rows); ``shapes()`` forms Phi, bit for bit the shapes of
+    dsyevd (the same blocked reduction, divide and conquer, and back-transformation)."""
+
+    reflectors: np.ndarray  # (n, n): dsytrd's output, the reflectors below the subdiagonal
+    tau: np.ndarray
+    z: np.ndarray  # (n, n_modes) eigenvectors of the tridiagonal matrix
+    scale: np.ndarray  # S: 1 / sqrt(m) per DOF
+
+    def _apply(self, trans: str, X: np.ndarray) -> np.ndarray:
+        """Q X (trans "N") or Q^T X ("T"): LAPACK dormqr on rows 2..n (Q = H(1)...H(n-1),
+        each H(i) acting on rows i+1..n, as dormtr applies it for lower storage)."""
+        from scipy.linalg.lapack import dormqr
+
+        out = np.array(X, dtype=float, order="F")
+        if out.shape[0] > 1 and out.shape[1]:
+            # workspace for LAPACK's largest block (64 columns and its 65 x 64 triangular
+            # factor), so that the block size is the one dsyevd's back-transformation uses
+            part, _, info = dormqr("L", trans, self.reflectors[1:, :-1], self.tau, out[1:],
+                                   lwork=64 * out.shape[1] + 65 * 64)
+            if info != 0:
+                raise ModalError(f"model: LAPACK dormqr failed (info {info})")
+            out[1:] = part
+        return out
+
+    def shapes(self) -> np.ndarray:
+        return self._apply("N", self.z) * self.scale[:, None]
+
+    def project(self, R: np.ndarray) -> np.ndarray:
+        return self.z.T @ self._apply("T", R * self.scale[:, None])
+
+    def first(self, count: int) -> Tridiagonal:
+        return Tridiagonal(self.reflectors, self.tau, self.z[:, :count], self.scale)
+
+
+class Modes:
+    """Modes of a System: ``omega2`` (rad^2/s^2), mass-normalised ``shapes`` (n_dof x n),
+    ``rigid`` (bool per mode).
+
+    Made with the shapes, or with their ``Tridiagonal`` factors (the dense lumped-mass
+    solution), from which ``shapes`` is formed on first use and kept; ``project(R)`` =
+    Phi^T R either way, without forming Phi from factors."""
+
+    def __init__(self, system: System, omega2: np.ndarray, shapes: np.ndarray | None,
+                 rigid: np.ndarray, factors: Tridiagonal | None = None):
+        if shapes is None and factors is None:
+            raise ValueError("Modes: expected the shapes or their factors")
+        self.system, self.omega2, self.rigid = system, omega2, rigid
+        self._shapes, self._factors = shapes, factors
+
+    @property
+    def shapes(self) -> np.ndarray:
+        if self._shapes is None:
+            assert self._factors is not None
+            self._shapes = self._factors.shapes()
+        return self._shapes
+
+    @property
+    def count(self) -> int:
+        """The number of modes."""
+        return int(np.size(self.omega2))
+
+    def project(self, R: np.ndarray) -> np.ndarray:
+        """Phi^T R (n_modes x k) for an (n_dof x k) real R."""
+        if self._shapes is None and self._factors is not None:
+            return self._factors.project(R)
+        return self.shapes.T @ R
+
+    def first(self, count: int) -> Modes:
+        """The first ``count`` modes."""
+        factors = self._factors.first(count) if self._shapes is None and self._factors else None
+        return Modes(self.system, self.omega2[:count],
+                     None if factors is not None else self.shapes[:, :count],
+                     self.rigid[:count], factors)
 
     @property
     def frequencies_hz(self) -> np.ndarray:
@@ -120,6 +194,7 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
     n = system.n_dof
     if dense is None:
         dense = n <= DENSE_LIMIT
+    factors = None
     if dense:
         import scipy.linalg as la
 
@@ -128,21 +203,26 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
         # 0.5 ms per call, so BLAS threads are left as the caller set them.
         K = system.K.toarray()
         if system.M.nnz == n:  # lumped (diagonal) mass: a standard symmetric problem
-            from scipy.linalg.lapack import dsyevd
+            from scipy.linalg.lapack import dstevd, dsytrd
 
             s = 1.0 / np.sqrt(system.M.diagonal())
-            # LAPACK's dsyevd, what la.eigh(driver="evd") calls, without its argument
-            # checks and workspace query (0.05 ms of 0.9 for the 126-DOF benchmark; the
-            # same numbers bit for bit)
-            w2, v, info = dsyevd(K * s[:, None] * s[None, :], compute_v=1, lower=1,
-                                 overwrite_a=1)
-            if info != 0:  # not converged: refused below with the non-finite results
-                w2 = np.full(n, np.nan)
-            v *= s[:, None]
+            # dsyevd's steps one by one (blocked reduction to tridiagonal form, divide
+            # and conquer on it), the back-transformation left to Tridiagonal: a forced
+            # response projects onto a few columns instead (0.85 ms instead of 0.98 for
+            # the 126-DOF benchmark; eigenvalues and shapes bit for bit dsyevd's)
+            c, d, e, tau, info = dsytrd(K * s[:, None] * s[None, :], lower=1,
+                                        overwrite_a=1, lwork=max(1, 64 * n))
+            w2, z, info2 = dstevd(d, e, compute_v=1) if info == 0 else (d, d, 1)
+            if info2 != 0:  # not converged: refused below with the non-finite results
+                w2, z = np.full(n, np.nan), np.full((n, n), np.nan)
+            if count is not None:
+                w2, z = w2[:count], z[:, :count]
+            factors = Tridiagonal(c, tau, z, s)
+            v = z  # finite exactly when the shapes are (Q is orthogonal)
         else:
             w2, v = la.eigh(K, system.M.toarray(), driver="gvd")
-        if count is not None:
-            w2, v = w2[:count], v[:, :count]
+            if count is not None:
+                w2, v = w2[:count], v[:, :count]
     else:
         import scipy.sparse.linalg as sla
 
@@ -160,10 +240,11 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
                          + _ill_conditioned(system, force=True))
     rigid = np.abs(w2) < RIGID_TOL * _scale(system)
     n_rigid = int(rigid.sum())
+    modes = Modes(system, w2, None, rigid, factors) if factors else Modes(system, w2, v, rigid)
     if n_rigid > system.expected_rigid_modes:
         raise ModalError(_ill_conditioned(system, n_rigid)
-                         or _underconstrained_message(system, v[:, rigid], n_rigid))
-    return Modes(system, w2, v, rigid)
+                         or _underconstrained_message(system, modes.shapes[:, rigid], n_rigid))
+    return modes
 
 
 _TABLES = {"bearing": "bearings", "mesh": "meshes", "shaft": "shafts", "gear": "gears"}
