@@ -1143,17 +1143,27 @@ def _too_deep(raw: dict, changed: Collection[str] | None) -> bool:
 def to_gearbox(deck: Deck, base: tuple[Deck, gm.Gearbox] | None = None) -> gm.Gearbox:
     """The validated Gearbox a deck describes (SI units).
 
-    ``base``: an accepted deck and its Gearbox (a study's base); the gears table (made
-    from the deck's gears and shafts tables, its most expensive part) is taken from the
-    base Gearbox when both deck tables are the base's own objects (``parse_variant``
-    keeps unchanged tables), so they are equal, as are any warnings, given with the
-    base. The model checks run on the whole Gearbox either way."""
-    mats = {
+    ``base``: an accepted deck and its Gearbox (a study's base); the Gearbox's materials,
+    shafts, disks, meshes and bearings (by table or entry) and its gears (made from the
+    deck's gears and shafts tables, its most expensive part) are the base Gearbox's
+    objects where the deck's tables or entries they are made from are the base deck's own
+    objects (``parse_variant`` keeps them), so they are equal, as are any warnings, given
+    with the base. The model checks run on the whole Gearbox either way."""
+    # the base Gearbox's objects for the deck tables and entries that are the base deck's
+    # own objects (parse_variant keeps them): equal, as are any warnings, given with the
+    # base; not where an LTCA runs (the base Gearbox holds its results)
+    if base is not None and any("ltca" in (m.stiffness, m.ste) for m in deck.meshes.values()):
+        base = None
+
+    def same(table: str) -> bool:
+        return base is not None and getattr(deck, table) is getattr(base[0], table)
+
+    mats = dict(base[1].materials) if base is not None and same("materials") else {
         n: gm.Material(n, m.youngs_modulus, m.poisson_ratio, m.density,
                        m.shear_modulus or m.youngs_modulus / (2.0 * (1.0 + m.poisson_ratio)))
         for n, m in deck.materials.items()
     }
-    shafts = {
+    shafts = dict(base[1].shafts) if base is not None and same("shafts") else {
         n: gm.Shaft(n, s.material,
                     tuple(gm.Section(c.length, c.outer_diameter, c.inner_diameter, c.elements)
                           for c in s.sections),
@@ -1161,8 +1171,7 @@ def to_gearbox(deck: Deck, base: tuple[Deck, gm.Gearbox] | None = None) -> gm.Ge
         for n, s in deck.shafts.items()
     }
     gears = {}
-    reused = (base is not None and deck.gears is base[0].gears and deck.shafts is base[0].shafts
-              and not any("ltca" in (m.stiffness, m.ste) for m in deck.meshes.values()))
+    reused = same("gears") and same("shafts")
     if reused:
         assert base is not None
         gears = dict(base[1].gears)
@@ -1203,6 +1212,9 @@ def to_gearbox(deck: Deck, base: tuple[Deck, gm.Gearbox] | None = None) -> gm.Ge
                            material, g.modifications(geo), inertia, g.integral)
     meshes = {}
     for n, m in deck.meshes.items():
+        if base is not None and base[0].meshes.get(n) is m:
+            meshes[n] = base[1].meshes[n]
+            continue
         want_k, want_e = m.stiffness == "ltca", m.ste == "ltca"
         req = None
         # an [meshes.NAME.ltca] table given with numeric stiffness and STE still sets the
@@ -1224,13 +1236,15 @@ def to_gearbox(deck: Deck, base: tuple[Deck, gm.Gearbox] | None = None) -> gm.Ge
             stiffness_variation=m.stiffness_variation if isinstance(m.stiffness_variation, str)
             else tuple((h.order, h.amplitude, h.phase) for h in m.stiffness_variation))
     bearings = {
-        n: gm.Bearing(n, b.shaft, b.position, b.node,
-                      (b.kx, b.ky, b.kz, b.k_theta_x, b.k_theta_y, b.k_theta_z), b.scale,
-                      (b.cx, b.cy, b.cz, b.c_theta_x, b.c_theta_y, b.c_theta_z),
-                      b.outer, b.outer_position, b.outer_node)
+        n: base[1].bearings[n] if base is not None and base[0].bearings.get(n) is b else
+        gm.Bearing(n, b.shaft, b.position, b.node,
+                   (b.kx, b.ky, b.kz, b.k_theta_x, b.k_theta_y, b.k_theta_z), b.scale,
+                   (b.cx, b.cy, b.cz, b.c_theta_x, b.c_theta_y, b.c_theta_z),
+                   b.outer, b.outer_position, b.outer_node)
         for n, b in deck.bearings.items()
     }
-    disks = {n: _disk(n, d, deck) for n, d in deck.disks.items()}
+    disks = (dict(base[1].disks) if base is not None and same("disks") and same("materials")
+             else {n: _disk(n, d, deck) for n, d in deck.disks.items()})
     couplings = {}
     for n, c in deck.couplings.items():
         k, cd = c.matrices()
