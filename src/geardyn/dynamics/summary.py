@@ -97,30 +97,40 @@ def peak_summary(rpm: np.ndarray, meshes: list[str], bearings: list[str], dte: n
     ['meshes.m.mesh_force_peak']
     """
     edge: list[str] = []
+    last = len(rpm) - 1
+    rpm_list = np.asarray(rpm, dtype=float).tolist()
 
-    def peak(y: np.ndarray, key: str) -> tuple[float, float]:
-        i = int(np.argmax(y))
-        if len(rpm) > 2 and i in (0, len(rpm) - 1):
+    def peaks(y: np.ndarray) -> list[tuple[int, float]]:
+        """(index, value) of each column's first maximum over speed."""
+        if y.shape[1] == 0:
+            return []
+        i = np.argmax(y, axis=0)
+        return list(zip(i.tolist(), y[i, np.arange(y.shape[1])].tolist(), strict=True))
+
+    def peak(p: tuple[int, float], key: str) -> tuple[float, float]:
+        i, v = p
+        if last > 1 and i in (0, last):
             edge.append(key)
-        return float(y[i]), float(rpm[i])
+        return v, rpm_list[i]
 
     out: dict = {"combine": combine, "meshes": {}, "bearings": {}}
-    for j, m in enumerate(meshes):
-        v, s = peak(dte[:, j], f"meshes.{m}.dte_peak")
-        f, fs = peak(mesh_force[:, j], f"meshes.{m}.mesh_force_peak")
+    for m, pd, pf in zip(meshes, peaks(dte), peaks(mesh_force), strict=True):
+        v, s = peak(pd, f"meshes.{m}.dte_peak")
+        f, fs = peak(pf, f"meshes.{m}.mesh_force_peak")
         out["meshes"][str(m)] = {"dte_peak_um": v * 1e6, "dte_peak_rpm": s,
                                  "mesh_force_peak_n": f, "mesh_force_peak_rpm": fs}
-    for j, b in enumerate(bearings):
-        r, rs = peak(radial[:, j], f"bearings.{b}.radial_peak")
-        a, as_ = peak(axial[:, j], f"bearings.{b}.axial_peak")
+    for b, pr, pa in zip(bearings, peaks(radial), peaks(axial), strict=True):
+        r, rs = peak(pr, f"bearings.{b}.radial_peak")
+        a, as_ = peak(pa, f"bearings.{b}.axial_peak")
         out["bearings"][str(b)] = {"radial_peak_n": r, "radial_peak_rpm": rs,
                                    "axial_peak_n": a, "axial_peak_rpm": as_}
     if couplings:
         assert coupling_torque is not None and coupling_radial is not None
         out["couplings"] = {}
-        for j, c in enumerate(couplings):
-            t, ts = peak(coupling_torque[:, j], f"couplings.{c}.torque_peak")
-            r, rs = peak(coupling_radial[:, j], f"couplings.{c}.radial_peak")
+        for c, pt, pr in zip(couplings, peaks(coupling_torque), peaks(coupling_radial),
+                             strict=True):
+            t, ts = peak(pt, f"couplings.{c}.torque_peak")
+            r, rs = peak(pr, f"couplings.{c}.radial_peak")
             out["couplings"][str(c)] = {"torque_peak_n_m": t, "torque_peak_rpm": ts,
                                         "radial_peak_n": r, "radial_peak_rpm": rs}
     out["speed_range_rpm"] = [float(rpm[0]), float(rpm[-1])]
