@@ -6,10 +6,16 @@ is a new Gearbox made with ``dataclasses.replace``.
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from ..gears.geometry import GearGeometry
 from ..gears.profile import FlankModifications
+
+if TYPE_CHECKING:
+    from .layout import ShaftState
 
 
 class ModelError(ValueError):
@@ -271,3 +277,14 @@ class Gearbox:
 
     def gears_on(self, shaft: str) -> list[Gear]:
         return [g for g in self.gears.values() if g.shaft == shaft]
+
+    @functools.cached_property
+    def shaft_states(self) -> Mapping[str, ShaftState]:
+        """Speed ratio, direction and torque of every shaft reached from the input shaft
+        (``geardyn.model.layout.train``), typed read-only; worked out on first use and
+        kept on the instance (the Gearbox is immutable: ``dataclasses.replace`` makes a
+        new one; a plain dict, so the Gearbox still pickles). Raises ModelError as
+        ``train`` does (nothing kept)."""
+        from .layout import walk_train
+
+        return walk_train(self)

@@ -8,10 +8,12 @@ and the centre-line angle alpha of each mesh (thesis sec. 3.3, alpha_ij).
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
-from ..gears.geometry import PairGeometry, pair_geometry
+from ..gears.geometry import GearGeometry, PairGeometry, pair_geometry
 from .gearbox import Gearbox, ModelError
 
 POSITION_TOLERANCE = 1e-6  # m: a deck position this far from the geometry is an error
@@ -58,13 +60,20 @@ def coupled_shafts(gearbox: Gearbox) -> list[tuple[str, str, str]]:
     return out
 
 
-def train(gearbox: Gearbox) -> dict[str, ShaftState]:
+def train(gearbox: Gearbox) -> Mapping[str, ShaftState]:
     """Speed ratio, direction and torque of every shaft reached from the input shaft
-    (through meshes and through couplings, which pass speed, sense and torque unchanged).
+    (through meshes and through couplings, which pass speed, sense and torque unchanged),
+    read-only: ``walk_train``'s result, kept on the Gearbox (``Gearbox.shaft_states``:
+    a build, the model checks and the excitations all ask for it).
 
     Raises ModelError if a mesh lists its driven gear first or closes a loop whose
     kinematics disagree.
     """
+    return gearbox.shaft_states
+
+
+def walk_train(gearbox: Gearbox) -> dict[str, ShaftState]:
+    """``train`` worked out: a walk over the meshes and couplings from the input shaft."""
     op = gearbox.operation
     states = {op.input_shaft: ShaftState(1.0, +1 if op.direction == "ccw" else -1, op.torque, 0)}
     frontier = [op.input_shaft]
@@ -110,7 +119,7 @@ def train(gearbox: Gearbox) -> dict[str, ShaftState]:
     return states
 
 
-def torque_direction(gearbox: Gearbox, mesh_name: str, states: dict[str, ShaftState]) -> int:
+def torque_direction(gearbox: Gearbox, mesh_name: str, states: Mapping[str, ShaftState]) -> int:
     """+1 if the torque on the mesh's driving gear is ccw (thesis T_i CCW), else -1."""
     mesh = gearbox.meshes[mesh_name]
     if mesh.torque_direction is not None:
@@ -122,10 +131,18 @@ def mesh_pair_geometry(gearbox: Gearbox, name: str) -> PairGeometry:
     """The backlash-free pair geometry of mesh ``name``'s two gears."""
     mesh = gearbox.meshes[name]
     gi, gj = gearbox.gears[mesh.gears[0]], gearbox.gears[mesh.gears[1]]
-    return pair_geometry(gi.geometry, gj.geometry)
+    return _pair(gi.geometry, gj.geometry)
 
 
-def shaft_positions(gearbox: Gearbox, states: dict[str, ShaftState] | None = None,
+@functools.lru_cache(maxsize=256)
+def _pair(gi: GearGeometry, gj: GearGeometry) -> PairGeometry:
+    """``pair_geometry`` of two gears: a pure function of their (immutable, hashable)
+    geometry, kept for the last pairs (a build, the layout checks and a study's variants
+    ask for the same pairs again)."""
+    return pair_geometry(gi, gj)
+
+
+def shaft_positions(gearbox: Gearbox, states: Mapping[str, ShaftState] | None = None,
                     pairs: dict[str, PairGeometry] | None = None
                     ) -> dict[str, tuple[float, float]]:
     """(x, y) of every shaft axis, m.
