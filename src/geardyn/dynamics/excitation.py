@@ -19,7 +19,7 @@ from fractions import Fraction
 import numpy as np
 
 from ..fe.system import System
-from ..model.gearbox import Gearbox, ModelError
+from ..model.gearbox import Gearbox, Mesh, ModelError
 from ..model.layout import coupled_shafts, train
 
 
@@ -42,28 +42,30 @@ def mesh_orders(gb: Gearbox) -> dict[str, Fraction]:
     """Mesh frequency per input shaft revolution, per mesh: z_driver * n_driver / n_input,
     exact from the tooth counts (thesis: w12 = 30 W1, w34 = 15 W1)."""
     states = train(gb)
+    # the first mesh (in deck order) whose driven gear sits on each shaft
+    parents: dict[str, Mesh] = {}
+    for pm in gb.meshes.values():
+        parents.setdefault(gb.gears[pm.gears[1]].shaft, pm)
     out = {}
     for name, m in gb.meshes.items():
         gi = gb.gears[m.gears[0]]
-        ratio = Fraction(1)
-        # rebuild the exact ratio along the train from the tooth counts
+        num = den = 1  # the exact ratio along the train, from the tooth counts
         shaft = gi.shaft
         if shaft not in states:
             raise ModelError(f"meshes.{name}", list(m.gears),
                              "expected a mesh driven from the input "
                              "shaft: its speed, and so its mesh frequency, is unknown")
         while shaft != gb.operation.input_shaft:
-            parent = next(
-                (pm for pm in gb.meshes.values() if gb.gears[pm.gears[1]].shaft == shaft),
-                None)
+            parent = parents.get(shaft)
             if parent is None:  # driven through a coupling (speed ratio 1)
                 shaft = next(a if b == shaft else b for _, a, b in coupled_shafts(gb)
                              if shaft in (a, b)
                              and states[a if b == shaft else b].depth < states[shaft].depth)
                 continue
-            ratio *= Fraction(gb.gears[parent.gears[0]].geometry.teeth,
-                              gb.gears[parent.gears[1]].geometry.teeth)
+            num *= gb.gears[parent.gears[0]].geometry.teeth
+            den *= gb.gears[parent.gears[1]].geometry.teeth
             shaft = gb.gears[parent.gears[0]].shaft
+        ratio = Fraction(num, den)
         assert math.isclose(float(ratio), states[gi.shaft].speed_ratio, rel_tol=1e-12)
         out[name] = ratio * gi.geometry.teeth
     return out

@@ -9,6 +9,8 @@ link (q_b = 0 for a link to the housing).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ...conventions import COMPONENTS, NDOF_NODE
@@ -59,9 +61,15 @@ class DiagonalLink(ElementBase):
         dofs = self._dofs[0].reshape(-1, NDOF_NODE).T  # (component, node)
         rows_k = np.diagonal(self.k)[:, None] * sign[None, :]
         rows_c = None if self.c is None else np.diagonal(self.c)[:, None] * sign[None, :]
-        return [Output(OutputKey(self.kind, self.label, comp), dofs[i], rows_k[i],
-                       FORCE_UNITS[i], None if rows_c is None else rows_c[i])
-                for i, comp in enumerate(COMPONENTS)]
+        return [Output(key, dofs[i], rows_k[i], FORCE_UNITS[i],
+                       None if rows_c is None else rows_c[i])
+                for i, key in enumerate(_output_keys(self.kind, self.label))]
+
+
+@functools.lru_cache(maxsize=1024)
+def _output_keys(kind: str, label: str) -> tuple[OutputKey, ...]:
+    """The keys of a link's six outputs (immutable; the same for every build)."""
+    return tuple(OutputKey(kind, label, comp) for comp in COMPONENTS)
 
 
 def diagonal(values: tuple[float, ...] | None) -> np.ndarray | None:
