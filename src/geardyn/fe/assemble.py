@@ -277,6 +277,7 @@ class ElementCache:
         self.matrices: dict = {}  # the last matrix of each topology, with its entries
         self.rigid_modes: dict = {}  # rigid-body mode counts by topology
         self.shaft_nodes: dict = {}  # node coordinates of a shaft by its sections and parts
+        self.shafts: dict = {}  # a shaft's beam elements by their inputs (fe.system)
         self.hits = 0  # elements taken from the cache (for tests and profiles)
 
     def element(self, cls, *args):

@@ -164,6 +164,29 @@ def _shaft_nodes(gb: Gearbox, shaft_name: str, cache: ElementCache | None = None
     return nodes, placed
 
 
+def _shaft_elements(gb: Gearbox, name: str, zs: np.ndarray, ids: list[int],
+                    conv: Convention, spin: float, make, cache: ElementCache | None
+                    ) -> ShaftElements:
+    """The beam elements of shaft ``name`` between its nodes ``zs`` (global nodes
+    ``ids``, consecutive). With a ``cache``: the element made earlier from the same
+    inputs, found by them directly (the shaft's sections, material and model options,
+    its nodes, the tilt convention and its spin) without making the constructor's
+    arguments first."""
+    shaft = gb.shafts[name]
+    key = None
+    if cache is not None:
+        key = (name, shaft.sections, gb.materials[shaft.material], gb.options,
+               conv.beam_tilt_sign, spin, ids[0], len(ids), zs.tobytes())
+        el = cache.shafts.get(key)
+        if el is not None:
+            return el
+    el = make(ShaftElements, name, np.asarray(ids), np.diff(zs),
+              _element_sections(gb, name, zs), gb.options.mass, conv.beam_tilt_sign, spin)
+    if cache is not None:
+        cache.shafts[key] = el
+    return el
+
+
 def _element_sections(gb: Gearbox, shaft_name: str, zs: np.ndarray) -> list[BeamSection]:
     """The beam section of each element between the nodes ``zs`` of a shaft: that of the
     deck section holding the element's midpoint (the first whose end is at or beyond
@@ -293,9 +316,7 @@ def build_system(gb: Gearbox, cache: ElementCache | None = None) -> System:
     elements: list[Element] = []
     for name in gb.shafts:
         zs, ids = per_shaft[name]
-        elements.append(make(ShaftElements, name, np.asarray(ids), np.diff(zs),
-                             _element_sections(gb, name, zs), gb.options.mass,
-                             conv.beam_tilt_sign, spin(name)))
+        elements.append(_shaft_elements(gb, name, zs, ids, conv, spin(name), make, cache))
     for g in gb.gears.values():
         mat = gb.materials[g.material]
         hub = g.geometry.root_radius if g.integral else g.bore_radius  # integral: the rim

@@ -39,9 +39,10 @@ class DiagonalLink(ElementBase):
         self.name = f"{kind}:{label}"
         self.kind, self.label = kind, label
         self.a, self.b = a, b
-        nodes = [a] if b is None else [a, b]
-        self._dofs = np.concatenate([np.arange(NDOF_NODE * n, NDOF_NODE * n + NDOF_NODE)
-                                     for n in nodes])[None, :]
+        dofs = np.arange(NDOF_NODE * a, NDOF_NODE * a + NDOF_NODE)
+        if b is not None:
+            dofs = np.concatenate([dofs, np.arange(NDOF_NODE * b, NDOF_NODE * b + NDOF_NODE)])
+        self._dofs = dofs[None, :]
         self.k = k
         self.c = c
 
