@@ -55,6 +55,19 @@ class OutputSet:
             damper[o.dofs] = o.row_c
         self.add(o.key, row, o.unit, damper)
 
+    def add_outputs(self, outs: list[Output], n_dof: int) -> None:
+        """``add_output`` of each of ``outs``, their rows scattered into one block."""
+        block = np.zeros((len(outs), n_dof))
+        start = len(self.rows)
+        for i, o in enumerate(outs):
+            block[i, o.dofs] = o.row_k
+            if o.row_c is not None:
+                damper = self.damper_rows[start + i] = np.zeros(n_dof)
+                damper[o.dofs] = o.row_c
+        self.keys.extend(o.key for o in outs)
+        self.rows.extend(block)
+        self.units.extend(o.unit for o in outs)
+
     @property
     def names(self) -> list[str]:
         return [str(k) for k in self.keys]
@@ -94,16 +107,14 @@ def standard_outputs(system: System, dofs: tuple[str, ...] = ()) -> OutputSet:
             groups[2].append(o)
         elif kind == "coupling" and o.key.component in COUPLING_COMPONENTS:
             groups[3].append(o)
-    for o in (*groups[0], *groups[1]):
-        out.add_output(o, n)
+    out.add_outputs(groups[0] + groups[1], n)
     dm = system.dofmap
     for d in dofs:
         row = np.zeros(n)
         i = dm.index(d)
         row[i] = 1.0
         out.add(OutputKey("dof", d), row, "rad" if i % NDOF_NODE >= 3 else "m")
-    for o in (*groups[2], *groups[3]):
-        out.add_output(o, n)
+    out.add_outputs(groups[2] + groups[3], n)
     return out
 
 
