@@ -59,7 +59,28 @@ class ValidatedBase(dict):
     one) whose type records that it has passed every check of ``parse_deck`` and
     ``to_gearbox``. Knowing that, a variant re-runs the nesting-depth and range checks
     only on the top-level tables its paths change (see ``changed_tables``); the schema
-    and model checks still run on the whole variant."""
+    and model checks still run on the whole variant.
+
+    Not modified once made. ``parsed()`` gives its Deck and Gearbox, parsed on first use
+    and kept on it for the tasks of a run (not pickled: a worker parses its copy once)."""
+
+    def parsed(self) -> tuple[Any, Any] | None:
+        """(Deck, Gearbox) of this base, parsed on first use and kept; None if it does not
+        parse (not a base ``normalise_base`` accepted)."""
+        if "_parsed" not in self.__dict__:
+            from ..deck import DeckError, parse_deck, to_gearbox
+
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", UserWarning)
+                    deck = parse_deck(self)
+                    self.__dict__["_parsed"] = (deck, to_gearbox(deck))
+            except DeckError:
+                self.__dict__["_parsed"] = None
+        return self.__dict__["_parsed"]
+
+    def __reduce__(self):
+        return (ValidatedBase, (dict(self),))  # the dict alone
 
 
 def normalise_base(raw: dict) -> ValidatedBase:
@@ -108,8 +129,7 @@ class TaskContext:
 
     Results are the same, bit for bit, as without it (tests/test_studies.py)."""
 
-    def __init__(self, base: dict):
-        from ..deck import DeckError, parse_deck, to_gearbox
+    def __init__(self, base: dict, parsed: tuple[Any, Any] | None = None):
         from ..fe.assemble import ElementCache
 
         self.base = base
@@ -117,13 +137,12 @@ class TaskContext:
         self.gearbox = None
         self.elements = ElementCache()
         if isinstance(base, ValidatedBase):
-            try:
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", UserWarning)
-                    self.deck = parse_deck(base)
-                    self.gearbox = to_gearbox(self.deck)
-            except DeckError:  # not the base normalise_base accepted: no shortcuts
-                self.deck = self.gearbox = None
+            # ``parsed``: the (Deck, Gearbox) of the ValidatedBase that ``base`` copies (a
+            # task's TaskBase shares its tables), parsed once per run; else parsed here.
+            # None: not the base normalise_base accepted, no shortcuts.
+            got = parsed if parsed is not None else base.parsed()
+            if got is not None:
+                self.deck, self.gearbox = got
 
 
 class TaskBase(ValidatedBase):
@@ -136,7 +155,7 @@ class TaskBase(ValidatedBase):
     @classmethod
     def of(cls, base: ValidatedBase) -> TaskBase:
         tb = cls(base)
-        tb.context = TaskContext(tb)
+        tb.context = TaskContext(tb, base.parsed())
         return tb
 
 
