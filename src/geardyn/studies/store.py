@@ -49,7 +49,8 @@ class Store:
         as corrupt) if any part of it cannot be read or does not fit its metadata."""
         try:
             with np.load(f, allow_pickle=False) as z:
-                meta = json.loads(str(z["meta"][()]))
+                m = z["meta"]  # UTF-8 bytes (uint8); a string in stores written before
+                meta = json.loads(m.tobytes() if m.dtype == np.uint8 else str(m[()]))
                 if not isinstance(meta, list) or not meta:
                     raise ValueError("metadata: expected a non-empty list")
                 data = np.asarray(z["data"], dtype=float) if "data" in z.files else None
@@ -89,8 +90,9 @@ class Store:
     def write(self, results: list[tuple[str, dict]]) -> Path:
         """Store the results of one task atomically; returns the file.
 
-        Layout: ``meta`` (JSON: per variant its key, status, summaries, names, and the
-        ``layout`` of each array as [offset, shape]) and ``data``, every array of the task
+        Layout: ``meta`` (JSON as UTF-8 bytes: per variant its key, status, summaries,
+        names, and the ``layout`` of each array as [offset, shape]) and ``data``, every
+        array of the task
         flattened into one float64 vector (one zip entry instead of one per array: the
         write took 0.3 ms per variant of the benchmark study as ~200 entries)."""
         meta, chunks, offset = [], [], 0
@@ -105,7 +107,7 @@ class Store:
                          "message": r["message"], "summary": r["summary"], "names": r["names"],
                          "arrays": sorted(r["arrays"]), "layout": layout})
         data = np.concatenate(chunks) if chunks else np.zeros(0)
-        text = np.array(json.dumps(meta))
+        text = np.frombuffer(json.dumps(meta, separators=(",", ":")).encode(), np.uint8)
         name = hashlib.sha256(" ".join(k for k, _ in results).encode()).hexdigest()[:20]
 
         def write(tmp: Path) -> None:
