@@ -210,8 +210,9 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
             # and conquer on it), the back-transformation left to Tridiagonal: a forced
             # response projects onto a few columns instead (0.85 ms instead of 0.98 for
             # the 126-DOF benchmark; eigenvalues and shapes bit for bit dsyevd's)
-            c, d, e, tau, info = dsytrd(K * s[:, None] * s[None, :], lower=1,
-                                        overwrite_a=1, lwork=max(1, 64 * n))
+            K *= s[:, None]  # S K S in place (the products of K * s * s', in that order)
+            K *= s[None, :]
+            c, d, e, tau, info = dsytrd(K, lower=1, overwrite_a=1, lwork=max(1, 64 * n))
             w2, z, info2 = dstevd(d, e, compute_v=1) if info == 0 else (d, d, 1)
             if info2 != 0:  # not converged: refused below with the non-finite results
                 w2, z = np.full(n, np.nan), np.full((n, n), np.nan)
