@@ -48,13 +48,21 @@ def stage_profile(study, repeat: int = 30) -> dict:
     import numpy as np
     from threadpoolctl import threadpool_limits
 
-    from geardyn.deck import apply_overrides, load_raw, parse_deck, parse_variant, to_gearbox
+    from geardyn.deck import (
+        apply_overrides,
+        apply_values,
+        load_raw,
+        parse_deck,
+        parse_variant,
+        to_gearbox,
+    )
     from geardyn.dynamics.forced import forced_response
     from geardyn.dynamics.modal import solve_modes
     from geardyn.fe.system import build_system
     from geardyn.studies.evaluate import (
         TaskBase,
         _forced,
+        changed_paths,
         changed_tables,
         evaluate_variant,
         toml_inline,
@@ -89,10 +97,10 @@ def stage_profile(study, repeat: int = 30) -> dict:
         # once, shared elements and patterns)
         tb = TaskBase.of(study.base_si)
         ctx = tb.context
-        raw_v = apply_overrides(tb, sets)
-        changed = changed_tables(tb, v.sets)
+        raw_v = apply_values(tb, v.sets)
+        changed, paths = changed_tables(tb, v.sets), changed_paths(v.sets)
         res["parse_variant_in_task_ms"], deck_v = best(
-            lambda: parse_variant(raw_v, ctx.deck, changed))
+            lambda: parse_variant(raw_v, ctx.deck, changed, paths, tb))
         res["to_gearbox_in_task_ms"], gb_v = best(
             lambda: to_gearbox(deck_v, (ctx.deck, ctx.gearbox)))
         res["build_system_in_task_ms"], _ = best(lambda: build_system(gb_v, ctx.elements))
@@ -161,7 +169,9 @@ def main() -> None:
           "(other users' processes share them)")
     prof = stage_profile(study)
     print(f"one variant ({prof['n_dof']} DOF, {prof['n_speeds']} speeds), best of 30, 1 BLAS "
-          "thread, ms (the *_in_task lines as the runner evaluates, inside a task):")
+          "thread, ms (the *_in_task lines as the runner evaluates, inside a task; the "
+          "same variant again, so its elements come from the task's cache: distinct "
+          "variants cost more, see the serial run):")
     for k, v in prof.items():
         if k.endswith("_ms"):
             print(f"  {k[:-3]:<18} {v:7.2f}")
