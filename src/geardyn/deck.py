@@ -633,11 +633,7 @@ def apply_overrides(raw: dict, sets: list[str]) -> dict:
         if "=" not in item:
             raise DeckError(f"--set {show(item)}: expected PATH=VALUE, e.g. bearings.b1.scale=10")
         path, text = item.split("=", 1)
-        keys = path.strip().split(".")
-        value = _parse_value(text.strip())
-        n = _set_path(out, keys, value, path)
-        if n == 0:
-            raise DeckError(f"--set {shorten(path)}: matches nothing in the deck")
+        _set_one(out, path, _parse_value(text.strip()))
     return out
 
 
@@ -652,9 +648,15 @@ def apply_values(raw: dict, sets: Iterable[tuple[str, Any]]) -> dict:
         if nesting_depth(value, MAX_DEPTH) > MAX_DEPTH:
             raise DeckError(f"--set value of {shorten(path)}: lists or tables nested more "
                             f"than {MAX_DEPTH} deep")
-        if _set_path(out, path.strip().split("."), value, path) == 0:
-            raise DeckError(f"--set {shorten(path)}: matches nothing in the deck")
+        _set_one(out, path, value)
     return out
+
+
+def _set_one(out: dict, path: str, value: Any) -> None:
+    """Set ``value`` at the dotted ``path`` of ``out`` (copy-on-write); DeckError when the
+    path matches nothing."""
+    if _set_path(out, path.strip().split("."), value, path) == 0:
+        raise DeckError(f"--set {shorten(path)}: matches nothing in the deck")
 
 
 def _as_toml(v: Any) -> Any:
@@ -986,7 +988,7 @@ def parse_variant(raw: dict, base: Deck, changed: Collection[str],
     models for the rest."""
     fields = Deck.model_fields
     deep = _too_deep(raw, changed) if paths is None else _too_deep_at(raw, paths)
-    if (not changed or any(k not in fields or k not in raw or k in _field_validated(Deck)
+    if (not changed or any(k not in fields or k not in raw or k in _schema_parts(Deck)[2]
                            for k in changed)
             or any(k not in fields for k in raw) or deep):
         return parse_deck(raw, changed)

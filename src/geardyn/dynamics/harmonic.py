@@ -46,17 +46,9 @@ class OutputSet:
         self.rows.append(row)
         self.units.append(unit)
 
-    def add_output(self, o: Output, n_dof: int) -> None:
-        row = np.zeros(n_dof)
-        row[o.dofs] = o.row_k
-        damper = None
-        if o.row_c is not None:
-            damper = np.zeros(n_dof)
-            damper[o.dofs] = o.row_c
-        self.add(o.key, row, o.unit, damper)
-
     def add_outputs(self, outs: list[Output], n_dof: int) -> None:
-        """``add_output`` of each of ``outs``, their rows scattered into one block."""
+        """Add the outputs ``outs`` (their spring rows scattered into one block, their
+        damper rows, where they have them, on their own)."""
         block = np.zeros((len(outs), n_dof))
         start = len(self.rows)
         for i, o in enumerate(outs):

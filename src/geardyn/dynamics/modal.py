@@ -213,8 +213,9 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
             K *= s[:, None]  # S K S in place (the products of K * s * s', in that order)
             K *= s[None, :]
             c, d, e, tau, info = dsytrd(K, lower=1, overwrite_a=1, lwork=max(1, 64 * n))
-            w2, z, info2 = dstevd(d, e, compute_v=1) if info == 0 else (d, d, 1)
-            if info2 != 0:  # not converged: refused below with the non-finite results
+            if info == 0:
+                w2, z, info = dstevd(d, e, compute_v=1)
+            if info != 0:  # not converged: refused below with the non-finite results
                 w2, z = np.full(n, np.nan), np.full((n, n), np.nan)
             if count is not None:
                 w2, z = w2[:count], z[:, :count]
@@ -241,7 +242,7 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
                          + _ill_conditioned(system, force=True))
     rigid = np.abs(w2) < RIGID_TOL * _scale(system)
     n_rigid = int(rigid.sum())
-    modes = Modes(system, w2, None, rigid, factors) if factors else Modes(system, w2, v, rigid)
+    modes = Modes(system, w2, None if factors is not None else v, rigid, factors)
     if n_rigid > system.expected_rigid_modes:
         raise ModalError(_ill_conditioned(system, n_rigid)
                          or _underconstrained_message(system, modes.shapes[:, rigid], n_rigid))

@@ -99,8 +99,7 @@ def changed_tables(base: dict, sets) -> set[str] | None:
     first key is the ``*`` wildcard."""
     if not isinstance(base, ValidatedBase):
         return None
-    # the first key as apply_overrides reads it from "PATH=VALUE"
-    tables = {f"{p}=".split("=", 1)[0].strip().split(".")[0] for p, _ in sets}
+    tables = {p[0] for p in changed_paths(sets)}
     return None if "*" in tables else tables
 
 
