@@ -135,33 +135,49 @@ def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
     w2 = np.where(modes.rigid, 0.0, modes.omega2)
     # the modal loads Phi^T F (s, e) and the outputs' modal rows L Phi (o, s) in one
     # projection (Modes.project: without forming Phi where the modes are factored)
-    n_e = F.shape[1]
+    n_p, n_e = omega.shape
     P = modes.project(np.hstack([F.real, F.imag, L.T]))
     G = P[:, :n_e] + 1j * P[:, n_e:2 * n_e]
     LP = P[:, 2 * n_e:].T
-    # Modes the loads do not excite at all (|phi_s^T F| below 1e-12 of the largest, e.g.
-    # the axial modes of a shaft no mesh touches) add nothing: leave them out of the sum.
-    g = np.abs(G).max(axis=1)
-    keep = g > 1e-12 * g.max() if g.size and g.max() > 0 else np.ones(g.size, bool)
-    w2, c, G, LP = w2[keep], c[keep], G[keep], LP[:, keep]
-    if omega.shape[1] > 1 and np.all(omega == omega[:, :1]):
+    n_o = LP.shape[0]
+    # Modes a load does not excite at all (|phi_s^T F| below 1e-12 of the largest, e.g.
+    # the axial modes of a shaft no mesh touches) add nothing: leave them out of its sum.
+    g = np.abs(G)
+    keep = g > 1e-12 * g.max(axis=0)
+    if n_e > 1 and np.all(omega == omega[:, :1]):
         # every load at the same frequency (an FRF): one batched matrix product per frequency
+        any_ = keep.any(axis=1)
+        w2, c, G, LP = w2[any_], c[any_], G[any_], LP[:, any_]
         om = omega[:, :1]
         H = 1.0 / (w2[None, :] - om**2 + 1j * c[None, :] * om)  # (p, s)
         return np.swapaxes((LP[None, :, :] * H[:, None, :]) @ G, 1, 2)
-    om = omega.T[:, :, None]  # (e, p, 1)
-    # H[e, p, s] = 1 / (w_s^2 - w^2 + i c_s w), built in place (fewer temporaries)
-    H = np.empty((omega.shape[1], omega.shape[0], w2.size), dtype=complex)
-    np.subtract(w2[None, None, :], om * om, out=H.real)
-    np.multiply(c[None, None, :], om, out=H.imag)
-    np.reciprocal(H, out=H)
-    # the load's modal force G[s, e] goes into the (s, o) factor of each excitation's
-    # product, Y[:, e] = H[e] @ (G[:, e] LP^T): one (p, s) @ (s, o) product per
-    # excitation, no pass over H to scale it
-    B = G.T[:, :, None] * LP.T[None, :, :]  # (e, s, o)
-    Y = np.empty((omega.shape[0], omega.shape[1], LP.shape[0]), dtype=complex)
-    np.matmul(H, B, out=Y.transpose(1, 0, 2))
-    return Y
+    # One load e at a time: Y[p, o] = sum_s LP[o, s] G_s / (w_s^2 - w_p^2 + i c_s w_p).
+    # The denominators divided by G_s are a sum of three outer products,
+    # (w_s^2 / G_s) 1 + (1 / G_s)(-w_p^2) + (i c_s / G_s) w_p: one (s, 3) @ (3, p) product,
+    # contiguous, then its reciprocal (G_s H_sp, at the cost of the reciprocal alone),
+    # and the outputs a real (o, s) @ (s, 2p) product with the complex (s, p) matrix seen
+    # as real and imaginary columns (half the work of a complex product).
+    # Rounding: the entries carry w^2 |w_s^2 - w_p^2|^-1 eps relative, at most
+    # eps / (2 zeta_s) at resonance (docs/decisions/0007, fourth round).
+    Y = np.zeros((n_e, n_o, n_p), dtype=complex)
+    X = np.empty((3, n_p), dtype=complex)
+    X[0] = 1.0
+    for e in range(n_e):
+        k = keep[:, e]
+        if not k.any():
+            continue
+        om = omega[:, e]
+        X[1] = -(om * om)
+        X[2] = om
+        inv = 1.0 / G[k, e]
+        coef = np.empty((inv.size, 3), dtype=complex)
+        coef[:, 0] = w2[k] * inv
+        coef[:, 1] = inv
+        coef[:, 2] = 1j * c[k] * inv
+        Z = coef @ X  # (s, p)
+        np.reciprocal(Z, out=Z)
+        np.matmul(LP[:, k], Z.view(float), out=Y[e].view(float))
+    return Y.transpose(2, 0, 1)
 
 
 def element_modal_damping(system: System, modes: Modes) -> np.ndarray:
