@@ -118,6 +118,23 @@ def parse_quantity(text: str) -> tuple[float, object | None]:
     return float(m["num"]), (_unit(unit) if unit else None)
 
 
+@lru_cache(maxsize=512)
+def _factor(u, unit: str) -> float | None:
+    """pint's factor from unit ``u`` to ``unit`` where the conversion is a product
+    (pint converts those as magnitude * factor, so number * factor is its result bit for
+    bit), else None (offset units such as degC, other dimensions: left to pint and its
+    messages). A pure function of two immutable units."""
+    ureg = registry()
+    try:
+        target = ureg.parse_units(unit)
+        if not (ureg.Quantity(1.0, u)._is_multiplicative
+                and ureg.Quantity(1.0, target)._is_multiplicative):
+            return None
+        return float(ureg.Quantity(1.0, u).to(target).magnitude)
+    except Exception:  # DimensionalityError and the rest: the full path says why
+        return None
+
+
 def to_si(value: object, unit: str) -> float:
     """``value`` (number in SI, or a string with units) converted to ``unit``.
 
@@ -149,6 +166,9 @@ def to_si(value: object, unit: str) -> float:
         raise ValueError(f"expected a quantity in {unit}, got a number without units in a "
                          f"string (write '{shorten(text)} {unit}', or the plain number "
                          f"{shorten(text)} in {unit})")
+    factor = _factor(u, unit)
+    if factor is not None:
+        return _finite(number * factor, unit)
     target = registry().parse_units(unit)
     ureg = registry()
     try:

@@ -9,6 +9,7 @@ assembler only sums them. Strain energy is split by element owner from the eleme
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -286,12 +287,18 @@ def build_system(gb: Gearbox, cache: ElementCache | None = None) -> System:
 
     own: dict[str, int] = {}  # a disk of its own (no shaft): a node at its coupling's end
 
+    coords = {name: zs.tolist() for name, (zs, _) in per_shaft.items()}
+
     def node_at(path: str) -> int:
+        """The shaft node nearest the part at ``path`` (the first of two as near)."""
         if path in own:
             return own[path]
         shaft, p = placed_all[path]
-        zs, ids = per_shaft[shaft]
-        return ids[int(np.argmin(np.abs(zs - p)))]
+        zl, ids = coords[shaft], per_shaft[shaft][1]
+        i = bisect.bisect_left(zl, p)  # zl ascending: the nearest is at i - 1 or i
+        if i == len(zl) or (i > 0 and abs(zl[i - 1] - p) <= abs(zl[i] - p)):
+            i -= 1
+        return ids[i]
 
     carrier: dict[str, str | None] = {}  # shaft whose speed each disk turns at
     for d in gb.disks.values():
