@@ -47,18 +47,22 @@ def largest_order(Y: np.ndarray) -> np.ndarray:
 
 def draca2006_sum(Y: np.ndarray) -> np.ndarray:
     """Y (n_p, n_e, n_c) -> (n_p,): sqrt(sum_c |sum_e Y_ec|^2) (thesis eq 3.7.19)."""
-    return np.sqrt(draca2006_parts(Y).sum(axis=1))
+    # summed along contiguous rows, as numpy sums (pairwise from 8 terms) always did here
+    return np.sqrt(np.ascontiguousarray(draca2006_parts(Y)).sum(axis=1))
 
 
 def draca2006_parts(Y: np.ndarray) -> np.ndarray:
     """Y (n_p, n_e, n_c) -> (n_p, n_c): |sum_e Y_ec|^2, the terms ``draca2006_sum`` adds
     up (each component on its own, so one call serves every group of components)."""
-    # the excitations added in order, one (n_p, n_c) slice at a time: what Y.sum(axis=1)
-    # does for a middle axis, bit for bit, without its strided reduction (8x faster here)
-    total = Y[:, 0].copy() if Y.shape[1] else np.zeros((Y.shape[0], Y.shape[2]), Y.dtype)
+    # the excitations added in order, one slice at a time: what Y.sum(axis=1) does for a
+    # middle axis, bit for bit, without its strided reduction (8x faster here); over
+    # (n_c, n_p) slices, contiguous when Y is the (n_p, n_e, n_c) view of an (n_e, n_c,
+    # n_p) array (geardyn.dynamics.harmonic.modal_response's), the result a (n_p, n_c) view
+    Yt = Y.transpose(1, 2, 0)  # (n_e, n_c, n_p)
+    total = Yt[0].copy() if Y.shape[1] else np.zeros((Y.shape[2], Y.shape[0]), Y.dtype)
     for k in range(1, Y.shape[1]):
-        total += Y[:, k]
-    return total.real**2 + total.imag**2  # |z|^2 without hypot's square root
+        total += Yt[k]
+    return (total.real**2 + total.imag**2).T  # |z|^2 without hypot's square root
 
 
 def time_peak(Y: np.ndarray, n: np.ndarray, per_period: int = 16, newton: int = 6,

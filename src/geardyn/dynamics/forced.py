@@ -100,16 +100,18 @@ class ForcedResponse:
         width = max(len(g) for g in groups)
         if width > 2:  # the general case, one group at a time
             col = {name: i for i, name in reversed(list(enumerate(self.outputs)))}  # first
-            return np.stack([np.sqrt(parts[:, [col[n] for n in g]].sum(axis=1))
+            return np.stack([np.sqrt(np.ascontiguousarray(parts[:, [col[n] for n in g]])
+                                     .sum(axis=1))
                              for g in groups], axis=1)
         # groups of one or two columns (a scalar, or x and y): every group at once, a
         # single column plus zero (exact) or the sum of the two, as the per-group sum
         idx = _group_columns(tuple(self.outputs), tuple(map(tuple, groups)), width)
-        padded = np.concatenate([parts, np.zeros((parts.shape[0], 1))], axis=1)
-        total = padded[:, idx[:, 0]]
+        # by rows of the (output, speed) terms (contiguous for modal_response's layout)
+        padded = np.concatenate([parts.T, np.zeros((1, parts.shape[0]))], axis=0)
+        total = padded[idx[:, 0]]
         if width == 2:
-            total = total + padded[:, idx[:, 1]]
-        return np.sqrt(total)
+            total += padded[idx[:, 1]]
+        return np.sqrt(total, out=total).T
 
 
 @functools.lru_cache(maxsize=64)
