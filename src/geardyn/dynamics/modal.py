@@ -205,7 +205,9 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
         if system.M.nnz == n:  # lumped (diagonal) mass: a standard symmetric problem
             from scipy.linalg.lapack import dstevd, dsytrd
 
-            s = 1.0 / np.sqrt(system.M.diagonal())
+            md = system.M.diagonal()
+            scale = float(np.max(np.abs(np.diag(K))) / np.max(md))  # _scale(system)
+            s = 1.0 / np.sqrt(md)
             # dsyevd's steps one by one (blocked reduction to tridiagonal form, divide
             # and conquer on it), the back-transformation left to Tridiagonal: a forced
             # response projects onto a few columns instead (0.85 ms instead of 0.98 for
@@ -221,6 +223,8 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
                 w2, z = w2[:count], z[:, :count]
             factors = Tridiagonal(c, tau, z, s)
             v = z  # finite exactly when the shapes are (Q is orthogonal)
+            # |z| <= 1 (orthonormal columns): their sum is finite exactly when they all are
+            finite = bool(np.isfinite(w2).all() and np.isfinite(z.sum()))
         else:
             w2, v = la.eigh(K, system.M.toarray(), driver="gvd")
             if count is not None:
@@ -235,12 +239,15 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
         w2, v = w2[order], v[:, order]
         # eigsh returns M-orthonormal vectors already; renormalise against round-off
         v = v / np.sqrt(np.einsum("ij,ij->j", v, system.M @ v))
-    if not (np.all(np.isfinite(w2)) and np.all(np.isfinite(v))):
+    if factors is None:
+        finite = bool(np.all(np.isfinite(w2)) and np.all(np.isfinite(v)))
+        scale = _scale(system)
+    if not finite:
         raise ModalError("model: the eigenproblem gives non-finite results: expected "
                          "stiffness and "
                          "mass values that double precision can represent together"
                          + _ill_conditioned(system, force=True))
-    rigid = np.abs(w2) < RIGID_TOL * _scale(system)
+    rigid = np.abs(w2) < RIGID_TOL * scale
     n_rigid = int(rigid.sum())
     modes = Modes(system, w2, None if factors is not None else v, rigid, factors)
     if n_rigid > system.expected_rigid_modes:
