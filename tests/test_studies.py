@@ -307,6 +307,36 @@ def test_element_cache_gives_the_same_bits(tmp_path, deck):
     assert cache.hits > 0  # shafts and gears were shared
 
 
+
+@pytest.mark.parametrize("deck", ["benchmark.toml", "benchmark-driveline.toml"])
+def test_task_seeded_from_the_base_build_is_exact(tmp_path, deck):
+    """A task that starts from a copy of the base's own build (``ValidatedBase.elements``)
+    gives, bit for bit, what a task starting empty gives, and leaves the base's cache
+    as it was (the task's additions stay in its copy). The first variant already finds
+    the base's elements (the start-up cost of a task that this removes)."""
+    study = load_study(_deck(tmp_path, LHS.format(base=str(EX / deck))))
+    base = study.base_si
+    seed = base.elements()
+    assert seed is not None and seed._elements
+    def held(cache):  # what a cache holds: its keys and the objects (by identity)
+        return {k: {key: id(v) for key, v in getattr(cache, k).items()}
+                for k in ("_elements", "patterns", "matrices", "shafts", "shaft_nodes")}
+
+    before = held(seed)
+    seeded = ev.TaskContext(base, base.parsed(), seed)
+    empty = ev.TaskContext(base, base.parsed())
+    for i, v in enumerate(study.variants):
+        a = ev.evaluate_variant(base, v.sets, study.evaluate, seeded)
+        b = ev.evaluate_variant(base, v.sets, study.evaluate, empty)
+        if i == 0:
+            assert seeded.elements.hits > 0
+        assert a["status"] == b["status"] == "ok"
+        assert a["summary"] == b["summary"]
+        for k in a["arrays"]:
+            assert np.array_equal(a["arrays"][k], b["arrays"][k]), k
+    assert held(seed) == before
+    assert len(seeded.elements._elements) > len(seed._elements)  # the task's own
+
 def test_summary_matches_geardyn_run():
     """The study's summaries are exactly results.summary of geardyn run's dataset."""
     from geardyn.deck import load_gearbox

@@ -280,6 +280,15 @@ class ElementCache:
         self.shafts: dict = {}  # a shaft's beam elements by their inputs (fe.system)
         self.hits = 0  # elements taken from the cache (for tests and profiles)
 
+    def copy(self) -> ElementCache:
+        """A new cache holding what this one holds (the same immutable elements, patterns
+        and matrices), whose additions stay its own."""
+        out = ElementCache()
+        for name in ("_elements", "patterns", "matrices", "rigid_modes", "shaft_nodes",
+                     "shafts"):
+            setattr(out, name, dict(getattr(self, name)))
+        return out
+
     def element(self, cls, *args):
         """``cls(*args)``, or the equal element made earlier."""
         key = (cls, *map(_hashable, args))

@@ -79,6 +79,25 @@ class ValidatedBase(dict):
                 self.__dict__["_parsed"] = None
         return self.__dict__["_parsed"]
 
+    def elements(self):
+        """A ``geardyn.fe.assemble.ElementCache`` holding the base's own build (its
+        elements, CSR patterns, mass matrix), made on first use and kept like ``parsed()``
+        (its contents depend on this base alone): every task starts from a copy of it
+        instead of from nothing. None if the base does not build."""
+        if "_elements" not in self.__dict__:
+            from ..fe.assemble import ElementCache
+            from ..fe.system import build_system
+
+            got, cache = self.parsed(), None
+            if got is not None:
+                cache = ElementCache()
+                try:
+                    build_system(got[1], cache)
+                except Exception:  # noqa: BLE001 - each variant's build reports it
+                    cache = None
+            self.__dict__["_elements"] = cache
+        return self.__dict__["_elements"]
+
     def __reduce__(self):
         return (ValidatedBase, (dict(self),))  # the dict alone
 
@@ -128,13 +147,16 @@ class TaskContext:
 
     Results are the same, bit for bit, as without it (tests/test_studies.py)."""
 
-    def __init__(self, base: dict, parsed: tuple[Any, Any] | None = None):
+    def __init__(self, base: dict, parsed: tuple[Any, Any] | None = None,
+                 elements=None):
         from ..fe.assemble import ElementCache
 
         self.base = base
         self.deck = None
         self.gearbox = None
-        self.elements = ElementCache()
+        # ``elements``: an ElementCache to start from (``ValidatedBase.elements()``, the
+        # base's own build), copied: what the task adds stays with the task
+        self.elements = elements.copy() if elements is not None else ElementCache()
         if isinstance(base, ValidatedBase):
             # ``parsed``: the (Deck, Gearbox) of the ValidatedBase that ``base`` copies (a
             # task's TaskBase shares its tables), parsed once per run; else parsed here.
@@ -154,7 +176,7 @@ class TaskBase(ValidatedBase):
     @classmethod
     def of(cls, base: ValidatedBase) -> TaskBase:
         tb = cls(base)
-        tb.context = TaskContext(tb, base.parsed())
+        tb.context = TaskContext(tb, base.parsed(), base.elements())
         return tb
 
 
