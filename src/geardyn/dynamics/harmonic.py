@@ -162,9 +162,13 @@ def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
     Y = np.zeros((n_e, n_o, n_p), dtype=complex)
     X = np.empty((3, n_p), dtype=complex)
     X[0] = 1.0
+    counts = keep.sum(axis=0)
+    # one (s, p) buffer for every load: a fresh one per load costs a page fault per 4 kB
+    # (1 ms for 2000 speeds on this machine), more than the products themselves
+    Zb = np.empty((int(counts.max()) if n_e else 0, n_p), dtype=complex)
     for e in range(n_e):
         k = keep[:, e]
-        if not k.any():
+        if not counts[e]:
             continue
         om = omega[:, e]
         X[1] = -(om * om)
@@ -174,7 +178,8 @@ def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
         coef[:, 0] = w2[k] * inv
         coef[:, 1] = inv
         coef[:, 2] = 1j * c[k] * inv
-        Z = coef @ X  # (s, p)
+        Z = Zb[: counts[e]]
+        np.matmul(coef, X, out=Z)  # (s, p)
         np.reciprocal(Z, out=Z)
         np.matmul(LP[:, k], Z.view(float), out=Y[e].view(float))
     return Y.transpose(2, 0, 1)
