@@ -183,8 +183,8 @@ class Modes:
         return descr
 
 
-def _scale(system: System) -> float:
-    kd, md = system.K.diagonal(), system.M.diagonal()
+def _scale(kd: np.ndarray, md: np.ndarray) -> float:
+    """The K/M scale of the rigid-mode tolerance, from the diagonals of K and M."""
     return float(np.max(np.abs(kd)) / np.max(md))
 
 
@@ -206,7 +206,7 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
             from scipy.linalg.lapack import dstevd, dsytrd
 
             md = system.M.diagonal()
-            scale = float(np.max(np.abs(np.diag(K))) / np.max(md))  # _scale(system)
+            scale = _scale(np.diag(K), md)  # K's diagonal before K is scaled in place
             s = 1.0 / np.sqrt(md)
             # dsyevd's steps one by one (blocked reduction to tridiagonal form, divide
             # and conquer on it), the back-transformation left to Tridiagonal: a forced
@@ -222,8 +222,8 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
             if count is not None:
                 w2, z = w2[:count], z[:, :count]
             factors = Tridiagonal(c, tau, z, s)
-            v = z  # finite exactly when the shapes are (Q is orthogonal)
-            # |z| <= 1 (orthonormal columns): their sum is finite exactly when they all are
+            # the shapes S Q z are finite exactly when z is (Q is orthogonal), and z's
+            # entries (|z| <= 1, orthonormal columns) exactly when their sum is
             finite = bool(np.isfinite(w2).all() and np.isfinite(z.sum()))
         else:
             w2, v = la.eigh(K, system.M.toarray(), driver="gvd")
@@ -241,7 +241,7 @@ def solve_modes(system: System, count: int | None = None, dense: bool | None = N
         v = v / np.sqrt(np.einsum("ij,ij->j", v, system.M @ v))
     if factors is None:
         finite = bool(np.all(np.isfinite(w2)) and np.all(np.isfinite(v)))
-        scale = _scale(system)
+        scale = _scale(system.K.diagonal(), system.M.diagonal())
     if not finite:
         raise ModalError("model: the eigenproblem gives non-finite results: expected "
                          "stiffness and "

@@ -284,9 +284,9 @@ class ElementCache:
         """A new cache holding what this one holds (the same immutable elements, patterns
         and matrices), whose additions stay its own."""
         out = ElementCache()
-        for name in ("_elements", "patterns", "matrices", "rigid_modes", "shaft_nodes",
-                     "shafts"):
-            setattr(out, name, dict(getattr(self, name)))
+        for name, held in vars(self).items():
+            if isinstance(held, dict):  # every store of the cache (the hit count starts at 0)
+                setattr(out, name, dict(held))
         return out
 
     def element(self, cls, *args):
