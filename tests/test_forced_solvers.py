@@ -144,3 +144,37 @@ def test_draca2006_groups_at_once_equal_one_group_at_a_time(bench):
              for b in fr.elements("bearing")]  # the general path, wider groups
     assert np.array_equal(fr.combined_groups(three, "draca2006"),
                           np.stack([fr.combined(g, "draca2006") for g in three], axis=1))
+
+
+def test_modal_sum_against_extended_precision(bench):
+    """modal_response's per-load products (denominators over G_s, one reciprocal, a real
+    product) against the same modal sum (thesis eq 3.7.19) evaluated term by term in
+    long double (64-bit mantissa, an independent evaluation of the same formula) over the
+    same modes each load excites. Bound: each term carries at most eps / (2 zeta) of
+    rounding (1.6e-15 at zeta = 0.035, docs/decisions/0007), summed over ~100 modes, so
+    1e-13 of each curve's peak; measured 2.7e-15 (benchmark-consistent, 500 speeds)."""
+    from geardyn.dynamics.excitation import excitations
+    from geardyn.dynamics.harmonic import excitation_matrix, modal_response, standard_outputs
+
+    gb, system, modes = bench
+    exc = excitations(gb, system)
+    F = excitation_matrix(exc)
+    L = standard_outputs(system).L
+    speeds = np.linspace(100, 10000, 500) * 2 * np.pi / 60
+    omega = speeds[:, None] * np.array([float(e.per_rev) for e in exc])[None, :]
+    c = modal_damping_coefficients(modes)
+    Y = modal_response(modes, c, L, F, omega)
+    P = modes.project(np.hstack([F.real, F.imag, L.T]))
+    n_e = F.shape[1]
+    G, LP = P[:, :n_e] + 1j * P[:, n_e:2 * n_e], P[:, 2 * n_e:].T
+    w2 = np.where(modes.rigid, 0.0, modes.omega2)
+    ld = np.longdouble
+    for e in range(n_e):
+        g = np.abs(G[:, e])
+        k = g > 1e-12 * g.max()
+        om = omega[:, e].astype(ld)[:, None]
+        z = w2[k].astype(ld)[None, :] - om * om + 1j * (c[k].astype(ld)[None, :] * om)
+        ref = (G[k, e].astype(np.clongdouble)[None, :] / z) @ LP[:, k].T.astype(ld)
+        err = np.abs(Y[:, e, :] - ref).astype(float).max(axis=0)
+        peak = np.abs(ref).astype(float).max(axis=0)
+        assert np.all(err <= 1e-13 * peak), (err / peak).max()
