@@ -153,15 +153,20 @@ def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
         return np.swapaxes((LP[None, :, :] * H[:, None, :]) @ G, 1, 2)
     # One load e at a time: Y[p, o] = sum_s LP[o, s] G_s / (w_s^2 - w_p^2 + i c_s w_p).
     # The denominators divided by G_s are a sum of three outer products,
-    # (w_s^2 / G_s) 1 + (1 / G_s)(-w_p^2) + (i c_s / G_s) w_p: one (s, 3) @ (3, p) product,
-    # contiguous, then its reciprocal (G_s H_sp, at the cost of the reciprocal alone),
-    # and the outputs a real (o, s) @ (s, 2p) product with the complex (s, p) matrix seen
-    # as real and imaginary columns (half the work of a complex product).
+    # (w_s^2 / G_s) 1 + (1 / G_s)(-w_p^2) + (i c_s / G_s) w_p, then their reciprocal (G_s
+    # H_sp, at the cost of the reciprocal alone), and the outputs a real (o, s) @ (s, 2p)
+    # product with the complex (s, p) matrix seen as real and imaginary columns (half the
+    # work of a complex product). The three outer products are one real (s, 6) @ (6, 2p)
+    # product that writes the complex (s, p) matrix as interleaved real and imaginary
+    # columns: the real and imaginary coefficients against [1, -w_p^2, w_p] in the even
+    # and the odd columns (the same sums as the complex (s, 3) @ (3, p) product, whose
+    # second factor is real; twice as fast, the complex one not being made for 3 columns).
     # Rounding: the entries carry w^2 |w_s^2 - w_p^2|^-1 eps relative, at most
     # eps / (2 zeta_s) at resonance (docs/decisions/0007, fourth round).
     Y = np.zeros((n_e, n_o, n_p), dtype=complex)
-    X = np.empty((3, n_p), dtype=complex)
-    X[0] = 1.0
+    X = np.zeros((6, n_p, 2))  # rows 0-2 against the real parts, 3-5 the imaginary
+    X[0, :, 0] = X[3, :, 1] = 1.0
+    X2 = X.reshape(6, 2 * n_p)
     counts = keep.sum(axis=0)
     # one (s, p) buffer for every load: a fresh one per load costs a page fault per 4 kB
     # (1 ms for 2000 speeds on this machine), more than the products themselves
@@ -171,15 +176,15 @@ def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
         if not counts[e]:
             continue
         om = omega[:, e]
-        X[1] = -(om * om)
-        X[2] = om
+        X[1, :, 0] = X[4, :, 1] = -(om * om)
+        X[2, :, 0] = X[5, :, 1] = om
         inv = 1.0 / G[k, e]
         coef = np.empty((inv.size, 3), dtype=complex)
         coef[:, 0] = w2[k] * inv
         coef[:, 1] = inv
         coef[:, 2] = 1j * c[k] * inv
         Z = Zb[: counts[e]]
-        np.matmul(coef, X, out=Z)  # (s, p)
+        np.matmul(np.hstack([coef.real, coef.imag]), X2, out=Z.view(float))  # (s, p)
         np.reciprocal(Z, out=Z)
         np.matmul(LP[:, k], Z.view(float), out=Y[e].view(float))
     return Y.transpose(2, 0, 1)
