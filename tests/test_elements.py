@@ -144,3 +144,42 @@ def test_mesh_element_owns_its_force_vector():
     np.testing.assert_array_equal(dofs, np.arange(12))
     np.testing.assert_allclose(v, 2e-6 * h)
     np.testing.assert_allclose(m.C()[0], 3.0 * np.outer(h, h))
+
+
+def test_assembler_reuses_a_structure_only_where_the_zeros_are_the_same():
+    """A cached topology whose entries change (a study's next variant) keeps the earlier
+    matrix's structure only when its zeros fall in the same places; entries that become
+    zero, or stop being zero, give the structure of a fresh assembly (compared with an
+    assembly without any cache: the same indices and values, bit for bit)."""
+    from geardyn.fe.assemble import Assembler, ElementCache
+
+    dofs = np.array([[0, 1, 2], [2, 3, 4]])
+    base = np.arange(1.0, 19.0).reshape(2, 3, 3)
+    cache = ElementCache()
+    variants = [base, base * 2.0]  # no zeros
+    for scale, zero in [(3.0, (0, 0, 1)), (4.0, (0, 0, 1)), (5.0, (1, 2, 0)), (6.0, (0, 0, 1))]:
+        b = base * scale  # a zero that stays, moves, then comes back
+        b[zero] = 0.0
+        variants.append(b)
+    seen = []
+    for blocks in variants:
+        cached, fresh = Assembler(5), Assembler(5)
+        cached.add_many(dofs, blocks)
+        fresh.add_many(dofs, blocks)
+        a = cached.tocsr(cache.patterns, cache.matrices)
+        b = fresh.tocsr()
+        assert np.array_equal(a.indptr, b.indptr) and np.array_equal(a.indices, b.indices)
+        assert np.array_equal(a.data, b.data)
+        assert np.array_equal(a.toarray(), blocks_sum(dofs, blocks))
+        seen.append(a)
+    assert np.shares_memory(seen[3].indices, seen[2].indices)  # the same zeros: reused
+    assert not np.shares_memory(seen[4].indices, seen[3].indices)
+    assert seen[2].nnz == seen[0].nnz - 1
+
+
+def blocks_sum(dofs, blocks):
+    """The dense sum of the blocks at their DOFs (a plain loop: the reference)."""
+    out = np.zeros((5, 5))
+    for d, b in zip(dofs, blocks, strict=True):
+        out[np.ix_(d, d)] += b
+    return out

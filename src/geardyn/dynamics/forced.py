@@ -151,7 +151,7 @@ def forced_response(gb: Gearbox, system: System, modes: Modes | None = None,
         if r is None:
             raise ResponseError(
                 "response: missing table: expected [response] with a speed range")
-        speeds = np.asarray(r.speeds, dtype=float)
+        speeds = r.speed_array
     speeds = np.asarray(speeds, dtype=float)
     solver = solver or (r.solver if r else "modal")
     n_modes = n_modes if n_modes is not None else (r.modes if r else None)

@@ -163,7 +163,7 @@ def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
     # second factor is real; twice as fast, the complex one not being made for 3 columns).
     # Rounding: the entries carry w^2 |w_s^2 - w_p^2|^-1 eps relative, at most
     # eps / (2 zeta_s) at resonance (docs/decisions/0007, fourth round).
-    Y = np.zeros((n_e, n_o, n_p), dtype=complex)
+    Y = np.empty((n_e, n_o, n_p), dtype=complex)  # every load's block written below
     X = np.zeros((6, n_p, 2))  # rows 0-2 against the real parts, 3-5 the imaginary
     X[0, :, 0] = X[3, :, 1] = 1.0
     X2 = X.reshape(6, 2 * n_p)
@@ -174,6 +174,7 @@ def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
     for e in range(n_e):
         k = keep[:, e]
         if not counts[e]:
+            Y[e] = 0.0
             continue
         om = omega[:, e]
         X[1, :, 0] = X[4, :, 1] = -(om * om)

@@ -127,17 +127,26 @@ class Pattern:
         indptr = np.concatenate([[0], np.cumsum(np.bincount(r, minlength=n))])
         return cls(order, first, r, (uk % n).astype(np.int32), indptr.astype(np.int32))
 
-    def csr(self, vals: np.ndarray, n: int) -> sp.csr_matrix:
+    def csr(self, vals: np.ndarray, n: int, like: tuple[np.ndarray, sp.csr_matrix] | None = None
+            ) -> tuple[sp.csr_matrix, np.ndarray]:
         """The n x n CSR matrix of the entries ``vals`` (in scatter order): each entry's
-        duplicates summed left to right in the elements' order, explicit zeros dropped."""
+        duplicates summed left to right in the elements' order, explicit zeros dropped;
+        with the mask of its nonzero groups. ``like``: the (mask, matrix) of an earlier
+        call on this pattern, whose structure is used again where the masks are equal
+        (the zeros of a structure are those of its element blocks, mostly the same from
+        one variant to the next)."""
         data = np.add.reduceat(vals[self.order], self.first) if vals.size else vals
         indices, indptr = self.indices, self.indptr
         nz = data != 0.0
         if not nz.all():
-            data, indices = data[nz], indices[nz]
-            counts = np.bincount(self.rows[nz], minlength=n)
-            indptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
-        return sp.csr_matrix((data, indices, indptr), shape=(n, n))
+            if like is not None and np.array_equal(like[0], nz):
+                indices, indptr = like[1].indices, like[1].indptr
+            else:
+                indices = indices[nz]
+                counts = np.bincount(self.rows[nz], minlength=n)
+                indptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
+            data = data[nz]
+        return sp.csr_matrix((data, indices, indptr), shape=(n, n)), nz
 
 
 class Assembler:
@@ -159,30 +168,33 @@ class Assembler:
         self._vals.append(np.asarray(blocks, dtype=float).ravel())
 
     def tocsr(self, patterns: dict[tuple, Pattern] | None = None,
-              matrices: dict[tuple, tuple[np.ndarray, sp.csr_matrix]] | None = None
+              matrices: dict[tuple, tuple[np.ndarray, sp.csr_matrix, np.ndarray]] | None = None
               ) -> sp.csr_matrix:
         """The summed CSR matrix. ``patterns``: a dict of ``Pattern`` by topology (the
         DOF arrays of the blocks, in order) to take the pattern from and add it to
         (``ElementCache.patterns``), or None. ``matrices``: the last matrix made of each
         topology with its entries (``ElementCache.matrices``): entries equal to those, bit
         for bit, give that very matrix (a study's mass matrix, the same in every
-        variant); assembled matrices are never modified."""
+        variant), others its structure where their zeros are the same; assembled matrices
+        are never modified."""
         if not self._dofs:
             return sp.csr_matrix((self.n, self.n))
         vals = np.concatenate(self._vals)
         if patterns is None:
-            return self._pattern().csr(vals, self.n)
+            return self._pattern().csr(vals, self.n)[0]
         key = (self.n, *((d.shape, d.tobytes()) for d in self._dofs))
+        like = None
         if matrices is not None and key in matrices:
-            last, matrix = matrices[key]
+            last, matrix, mask = matrices[key]
             if np.array_equal(last, vals):  # (a NaN never equals: assembled afresh)
                 return matrix
+            like = (mask, matrix)
         pattern = patterns.get(key)
         if pattern is None:
             pattern = patterns[key] = self._pattern()
-        out = pattern.csr(vals, self.n)
+        out, mask = pattern.csr(vals, self.n, like)
         if matrices is not None:
-            matrices[key] = (vals, out)
+            matrices[key] = (vals, out, mask)
         return out
 
     def _pattern(self) -> Pattern:
@@ -274,7 +286,8 @@ class ElementCache:
     def __init__(self) -> None:
         self._elements: dict = {}
         self.patterns: dict = {}  # CSR patterns by topology (``Assembler.tocsr``)
-        self.matrices: dict = {}  # the last matrix of each topology, with its entries
+        # the last matrix of each topology, with its entries and the mask of its nonzeros
+        self.matrices: dict = {}
         self.rigid_modes: dict = {}  # rigid-body mode counts by topology
         self.shaft_nodes: dict = {}  # node coordinates of a shaft by its sections and parts
         self.shafts: dict = {}  # a shaft's beam elements by their inputs (fe.system)

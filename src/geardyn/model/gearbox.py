@@ -11,6 +11,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from ..gears.geometry import GearGeometry
 from ..gears.profile import FlankModifications
 
@@ -256,6 +258,14 @@ class Response:
     model: str = "linear"  # "linear" | "parametric" | "nonlinear" (geardyn.nonlinear)
     harmonics: int | None = None  # harmonic-balance harmonics of the base frequency
     reduced_modes: int | None = None  # modes of the reduced model (None: see run_nonlinear)
+
+    @functools.cached_property
+    def speed_array(self) -> np.ndarray:
+        """``speeds`` as a read-only float array (rad/s), made on first use and kept (the
+        Response is immutable; a study's variants share their base's)."""
+        a = np.array(self.speeds, dtype=float)
+        a.flags.writeable = False
+        return a
 
 
 @dataclass(frozen=True)
