@@ -50,15 +50,18 @@ class OutputSet:
         """Add the outputs ``outs`` (their spring rows scattered into one block, their
         damper rows, where they have them, on their own)."""
         block = np.zeros((len(outs), n_dof))
+        if outs:  # one scatter for every row: row i's DOFs and coefficients in turn
+            at = np.concatenate([o.dofs for o in outs])
+            row = np.repeat(np.arange(len(outs)), [len(o.dofs) for o in outs])
+            block[row, at] = np.concatenate([o.row_k for o in outs])
         start = len(self.rows)
         for i, o in enumerate(outs):
-            block[i, o.dofs] = o.row_k
             if o.row_c is not None:
                 damper = self.damper_rows[start + i] = np.zeros(n_dof)
                 damper[o.dofs] = o.row_c
-        self.keys.extend(o.key for o in outs)
+        self.keys.extend([o.key for o in outs])
         self.rows.extend(block)
-        self.units.extend(o.unit for o in outs)
+        self.units.extend([o.unit for o in outs])
 
     @property
     def names(self) -> list[str]:

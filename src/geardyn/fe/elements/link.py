@@ -58,13 +58,17 @@ class DiagonalLink(ElementBase):
         return self._block(self.c)
 
     def outputs(self) -> list[Output]:
-        sign = np.array([1.0]) if self.b is None else np.array([1.0, -1.0])
         dofs = self._dofs[0].reshape(-1, NDOF_NODE).T  # (component, node)
-        rows_k = np.diagonal(self.k)[:, None] * sign[None, :]
-        rows_c = None if self.c is None else np.diagonal(self.c)[:, None] * sign[None, :]
+        rows_k = self._rows(self.k)
+        rows_c = None if self.c is None else self._rows(self.c)
         return [Output(key, dofs[i], rows_k[i], FORCE_UNITS[i],
                        None if rows_c is None else rows_c[i])
                 for i, key in enumerate(_output_keys(self.kind, self.label))]
+
+    def _rows(self, d: np.ndarray) -> np.ndarray:
+        """(component, node) coefficients of the force d (q_a - q_b) on the nodes' DOFs."""
+        diag = np.diagonal(d)
+        return diag[:, None] if self.b is None else np.stack([diag, -diag], axis=1)
 
 
 @functools.lru_cache(maxsize=1024)
