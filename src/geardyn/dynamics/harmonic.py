@@ -128,6 +128,13 @@ def modal_damping_coefficients(modes: Modes, damping=None, rayleigh=None) -> np.
     return 2.0 * z[: w.size] * w
 
 
+# speeds per block of the modal sum: each block's (s, 64) complex matrix (98 kB for the
+# benchmark's 96 modes) stays in the core's cache from its product to its reciprocal to
+# the output product (the whole (s, 500) one, 768 kB, does not: 3.35 -> 3.30 ms per study
+# variant, paired; the same numbers bit for bit; docs/decisions/0007, fifth round)
+SPEED_BLOCK = 64  # 0: every speed in one block
+
+
 def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
                    omega: np.ndarray) -> np.ndarray:
     """Y[p, e, o]: output o for load vector F[:, e] at circular frequency omega[p, e].
@@ -171,9 +178,10 @@ def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
     X[0, :, 0] = X[3, :, 1] = 1.0
     X2 = X.reshape(6, 2 * n_p)
     counts = keep.sum(axis=0)
-    # one (s, p) buffer for every load: a fresh one per load costs a page fault per 4 kB
-    # (1 ms for 2000 speeds on this machine), more than the products themselves
-    Zb = np.empty((int(counts.max()) if n_e else 0, n_p), dtype=complex)
+    block = min(SPEED_BLOCK, n_p) if SPEED_BLOCK else n_p
+    # one (s, block) buffer for every load and block of speeds (a fresh one per load paid
+    # a page fault per 4 kB)
+    Zb = np.empty((int(counts.max()) if n_e else 0) * block, dtype=complex)
     for e in range(n_e):
         k = keep[:, e]
         if not counts[e]:
@@ -187,10 +195,15 @@ def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
         coef[:, 0] = w2[k] * inv
         coef[:, 1] = inv
         coef[:, 2] = 1j * c[k] * inv
-        Z = Zb[: counts[e]]
-        np.matmul(np.hstack([coef.real, coef.imag]), X2, out=Z.view(float))  # (s, p)
-        np.reciprocal(Z, out=Z)
-        np.matmul(LP[:, k], Z.view(float), out=Y[e].view(float))
+        C6 = np.hstack([coef.real, coef.imag])
+        LPk = LP[:, k]
+        Ye = Y[e].view(float)
+        for a in range(0, n_p, block):
+            b = min(a + block, n_p)
+            Z = Zb[: counts[e] * (b - a)].reshape(counts[e], b - a)  # contiguous
+            np.matmul(C6, X2[:, 2 * a:2 * b], out=Z.view(float))  # (s, b - a)
+            np.reciprocal(Z, out=Z)
+            np.matmul(LPk, Z.view(float), out=Ye[:, 2 * a:2 * b])
     return Y.transpose(2, 0, 1)
 
 
