@@ -11,7 +11,9 @@ import json
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
+import xarray as xr
 
 pytestmark = pytest.mark.slow
 
@@ -165,6 +167,14 @@ def test_study_report_in_browser(browser, tmp_path_factory, examples_dir):
     assert pg.errors == [] and pg.blocked == []
     for fid in ("fig-param-0", "fig-overlay-dte-m12"):
         assert _not_blank(pg.shot(f"#{fid}")), fid
+    # the overlay's curves (evenly spaced speeds given as x0 and dx) span the speed range
+    fig = "document.getElementById('fig-overlay-dte-m12')"
+    lo, hi = pg.page.evaluate(f"{fig}._fullLayout.xaxis.range")
+    with xr.open_dataset(tmp / "o" / "study.nc") as ds:
+        rpm = ds["speed"].values
+    assert abs(lo - rpm[0]) < 1e-6 * rpm[-1] and abs(hi - rpm[-1]) < 1e-6 * rpm[-1], (lo, hi)
+    xs = pg.page.evaluate(f"{fig}.calcdata[0].map(p => p.x)")  # the points as plotted
+    assert np.allclose(xs, rpm, rtol=1e-9), (xs, rpm)
     col = 3  # variant, label, status, bearings.*.scale
     before = [v for v, _ in _cells(pg, "variants-table", col)]
     assert before == [0.1, 100, 1, 10]

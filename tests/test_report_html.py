@@ -81,3 +81,32 @@ def test_plotly_is_lazy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip()
     assert out == "False"
+
+
+def test_study_overlay_keeps_a_spread_of_curves(tmp_path, examples_dir, monkeypatch):
+    """A study with more ok variants than an overlay draws (MAX_OVERLAY_CURVES, patched
+    to 3 here) shows that many curves per overlay, spread over the colour parameter's
+    range (its lowest and highest variant included), and says so in the title; the
+    curves are stored in single precision with the evenly spaced speeds as x0 and dx."""
+    from geardyn.report_html import study as rs
+    from geardyn.studies.runner import run_study
+    from geardyn.studies.spec import load_study
+
+    base = (examples_dir / "benchmark.toml").as_posix()
+    (tmp_path / "s.toml").write_text(
+        f'name = "angles"\nbase = "{base}"\nbase_set = {{ "response.speed.count" = 20 }}\n'
+        '[[parameters]]\npath = "meshes.m34.alpha"\n'
+        'values = ["96 deg", "72 deg", "120 deg", "84 deg", "108 deg"]\n')
+    run = run_study(load_study(tmp_path / "s.toml"), tmp_path / "o", executor="serial",
+                    plots=False, html=False)
+    monkeypatch.setattr(rs, "MAX_OVERLAY_CURVES", 3)
+    html = rs.overlay_figures(run.dataset)
+    first = html.split('id="fig-overlay-')[1]  # the first overlay's div and script
+    names = re.findall(r'"name":"([^"]*)"', first)
+    assert len(names) == 3, names
+    assert any("72" in n for n in names) and any("120" in n for n in names), names
+    assert "3 of 5 variants; every curve is in study.nc" in first
+    assert '"dtype":"f4"' in first and '"x0":' in first and '"dx":' in first
+    monkeypatch.setattr(rs, "MAX_OVERLAY_CURVES", 200)
+    every = rs.overlay_figures(run.dataset).split('id="fig-overlay-')[1]
+    assert len(re.findall(r'"name":"([^"]*)"', every)) == 5 and " of 5 variants" not in every

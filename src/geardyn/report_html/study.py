@@ -122,9 +122,17 @@ def vs_parameter_figures(ds) -> str:
     return "".join(out) or "<p class='note'>No parameters.</p>"
 
 
+# curves per overlay figure: beyond it the overlay shows this many, spread evenly over the
+# variants (in the order of the colour parameter), and says so; all are in study.nc. A
+# 600-variant study wrote 8 overlays of 600 curves each: a 65 MB report.html, 4 s to
+# write, slow to open, and no more readable than 200 curves.
+MAX_OVERLAY_CURVES = 200
+
+
 def overlay_figures(ds) -> str:
-    """Curves over speed of every ok variant, coloured by the first numeric parameter (a
-    colour bar) or told apart by hover labels."""
+    """Curves over speed of every ok variant (at most ``MAX_OVERLAY_CURVES``, spread over
+    the variants), coloured by the first numeric parameter (a colour bar) or told apart by
+    hover labels."""
     import plotly.graph_objects as go
     from plotly.colors import sample_colorscale
 
@@ -147,32 +155,62 @@ def overlay_figures(ds) -> str:
     else:
         logc = False
         colours = [None] * len(labels)
+    shown, note = ok, ""
+    if len(ok) > MAX_OVERLAY_CURVES:
+        # evenly over the variants in the colour parameter's order (its whole range shows)
+        order = sorted(ok, key=lambda i: cvals[i]) if cvals is not None else ok
+        pick = np.unique(np.linspace(0, len(order) - 1, MAX_OVERLAY_CURVES).round().astype(int))
+        shown = sorted(order[j] for j in pick)
+        note = f" ({len(shown)} of {len(ok)} variants; every curve is in study.nc)"
     out = []
     groups = [("dte", "mesh", 1e6, "DTE (µm)")]
     if "bearing" in ds.coords and ds.sizes.get("bearing", 0):
         groups += [("bearing_radial", "bearing", 1.0, "radial force (N)")]
     for var, dim, k, ylab in groups:
         for name in [str(v) for v in ds[dim].values]:
-            fig = go.Figure()
-            y = ds[var].sel({dim: name}).values * k
-            for i in ok:
+            # single precision (7 digits; hover shows 4) and, for evenly spaced speeds, x
+            # as a start and a step: the report carries 4 bytes per point, not 16
+            y = (ds[var].sel({dim: name}).values * k).astype(np.float32)
+            traces = []
+            for i in shown:
                 xs = ds["speed_rpm"].values[i] if "speed_rpm" in ds else ds["speed"].values
-                fig.add_trace(go.Scatter(x=xs, y=y[i], mode="lines", name=labels[i],
+                traces.append(go.Scatter(**_speed_axis(xs), y=y[i], mode="lines",
+                                         name=labels[i],
                                          line=dict(color=colours[i], width=1.2),
                                          showlegend=False, hovertemplate=esc(labels[i])
                                          + ": %{y:.4g}<extra></extra>"))
             if cvals is not None:
                 ct = f"{colour_by} ({cunit})" if cunit else colour_by
                 cv = np.log10(cvals) if logc else cvals
-                fig.add_trace(go.Scatter(
+                traces.append(go.Scatter(
                     x=[None], y=[None], mode="markers", showlegend=False, hoverinfo="skip",
                     marker=dict(colorscale="Viridis", cmin=float(cv.min()),
                                 cmax=float(cv.max()), color=[float(cv.min())],
                                 colorbar=dict(title=("log10 " if logc else "") + ct))))
-            fig.update_layout(title=f"{ylab.split(' (')[0]} at {name}, one curve per variant",
+            fig = go.Figure(data=traces)  # one validation of the list, not one per curve
+            fig.update_layout(title=f"{ylab.split(' (')[0]} at {name}, one curve per "
+                              f"variant{note}",
                               xaxis_title="input shaft speed (rpm)", yaxis_title=ylab)
             out.append(figure(fig, f"fig-overlay-{var}-{name}"))
     return "".join(out)
+
+
+def _speed_axis(xs: np.ndarray) -> dict:
+    """A trace's x: ``x0`` and ``dx`` where the speeds are evenly spaced (to 1e-9 of the
+    largest), else the speeds in single precision.
+
+    >>> _speed_axis(np.array([100.0, 200.0, 300.0]))
+    {'x0': 100.0, 'dx': 100.0}
+    >>> sorted(_speed_axis(np.array([100.0, 200.0, 400.0])))
+    ['x']
+    """
+    xs = np.asarray(xs, dtype=float)
+    if xs.size > 1 and np.all(np.isfinite(xs)):
+        dx = (xs[-1] - xs[0]) / (xs.size - 1)
+        even = xs[0] + dx * np.arange(xs.size)
+        if np.max(np.abs(xs - even)) <= 1e-9 * np.max(np.abs(xs)):
+            return {"x0": float(xs[0]), "dx": float(dx)}
+    return {"x": xs.astype(np.float32)}
 
 
 def variants_table(ds) -> str:
