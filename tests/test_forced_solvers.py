@@ -164,17 +164,55 @@ def test_modal_sum_against_extended_precision(bench):
     omega = speeds[:, None] * np.array([float(e.per_rev) for e in exc])[None, :]
     c = modal_damping_coefficients(modes)
     Y = modal_response(modes, c, L, F, omega)
+    for e, (err, ref, _) in enumerate(_long_double_sums(modes, c, L, F, omega, Y)):
+        peak = ref.max(axis=0)
+        assert np.all(err.max(axis=0) <= 1e-13 * peak), (e, (err.max(axis=0) / peak).max())
+
+
+def _long_double_sums(modes, c, L, F, omega, Y):
+    """Per load, (speed, output) arrays: the error of ``Y`` against the modal sum taken
+    term by term in long double over the modes the load excites, that sum's magnitude,
+    and the sum of its terms' magnitudes (what the rounding of the terms scales with)."""
     P = modes.project(np.hstack([F.real, F.imag, L.T]))
     n_e = F.shape[1]
     G, LP = P[:, :n_e] + 1j * P[:, n_e:2 * n_e], P[:, 2 * n_e:].T
     w2 = np.where(modes.rigid, 0.0, modes.omega2)
     ld = np.longdouble
+    out = []
     for e in range(n_e):
         g = np.abs(G[:, e])
         k = g > 1e-12 * g.max()
         om = omega[:, e].astype(ld)[:, None]
         z = w2[k].astype(ld)[None, :] - om * om + 1j * (c[k].astype(ld)[None, :] * om)
-        ref = (G[k, e].astype(np.clongdouble)[None, :] / z) @ LP[:, k].T.astype(ld)
-        err = np.abs(Y[:, e, :] - ref).astype(float).max(axis=0)
-        peak = np.abs(ref).astype(float).max(axis=0)
-        assert np.all(err <= 1e-13 * peak), (err / peak).max()
+        h = G[k, e].astype(np.clongdouble)[None, :] / z  # (speed, mode)
+        ref = h @ LP[:, k].T.astype(ld)
+        terms = np.abs(h) @ np.abs(LP[:, k].T).astype(ld)
+        out.append((np.abs(Y[:, e, :] - ref).astype(float), np.abs(ref).astype(float),
+                    terms.astype(float)))
+    return out
+
+
+@pytest.mark.parametrize("n_speeds", [0, 1, 63, 64, 65, 130])
+@pytest.mark.parametrize("loads", [1, 2])
+def test_modal_sum_over_any_number_of_speeds(bench, n_speeds, loads):
+    """The modal sum runs in blocks of SPEED_BLOCK (64) speeds: none, one, a block less
+    one, one block, a block and one, two blocks and two, for one load and for two, give
+    the (speed, load, output) array of the modal sum taken term by term in long double.
+    Bound: each of the ~100 terms carries at most eps / (2 zeta) = 1.6e-15 of rounding
+    and the sum ~100 eps more, so 1e-13 of the sum of the terms' magnitudes at each speed
+    (a single speed's sum may cancel: the curve-peak bound of
+    test_modal_sum_against_extended_precision needs a range of speeds)."""
+    from geardyn.dynamics.excitation import excitations
+    from geardyn.dynamics.harmonic import excitation_matrix, modal_response, standard_outputs
+
+    gb, system, modes = bench
+    exc = excitations(gb, system)[:loads]
+    F = excitation_matrix(exc)
+    L = standard_outputs(system).L
+    speeds = np.linspace(100, 10000, n_speeds) * 2 * np.pi / 60
+    omega = speeds[:, None] * np.array([float(e.per_rev) for e in exc])[None, :]
+    c = modal_damping_coefficients(modes)
+    Y = modal_response(modes, c, L, F, omega)
+    assert Y.shape == (n_speeds, loads, L.shape[0])
+    for err, _, terms in _long_double_sums(modes, c, L, F, omega, Y):
+        assert np.all(err <= 1e-13 * terms), (err / terms).max()

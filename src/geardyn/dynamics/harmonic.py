@@ -132,7 +132,7 @@ def modal_damping_coefficients(modes: Modes, damping=None, rayleigh=None) -> np.
 # benchmark's 96 modes) stays in the core's cache from its product to its reciprocal to
 # the output product (the whole (s, 500) one, 768 kB, does not: 3.35 -> 3.30 ms per study
 # variant, paired; the same numbers bit for bit; docs/decisions/0007, fifth round)
-SPEED_BLOCK = 64  # 0: every speed in one block
+SPEED_BLOCK = 64
 
 
 def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
@@ -178,7 +178,7 @@ def modal_response(modes: Modes, c: np.ndarray, L: np.ndarray, F: np.ndarray,
     X[0, :, 0] = X[3, :, 1] = 1.0
     X2 = X.reshape(6, 2 * n_p)
     counts = keep.sum(axis=0)
-    block = min(SPEED_BLOCK, n_p) if SPEED_BLOCK else n_p
+    block = max(1, min(SPEED_BLOCK, n_p))  # (no speeds: no block is run)
     # one (s, block) buffer for every load and block of speeds (a fresh one per load paid
     # a page fault per 4 kB)
     Zb = np.empty((int(counts.max()) if n_e else 0) * block, dtype=complex)
